@@ -1,0 +1,35 @@
+// Quality metrics (docs/metrics.md):
+//   psnr_eq5  the paper's Eq. 5: 20 log10(l / sqrt((1/n) sum_i ||H_i - H^_i||_F^2)), l the
+//             peak (brightest light's emitted radiance). Note the Frobenius norm is not
+//             divided by m1*m2: it is the paper's definition, kept as printed.
+//   psnr      ordinary PSNR over the HRDF values: 20 log10(max |H| / RMSE), RMSE per value.
+//   rmse      per value.
+#pragma once
+
+#include <cstddef>
+
+#include "slf/encoded_plane.h"
+#include "slf/hrdf_plane.h"
+
+namespace slf::cook {
+
+struct PlaneMetrics {
+  double psnr_eq5 = 0.0;
+  double psnr = 0.0;
+  double rmse = 0.0;
+  double sum_squared_error = 0.0; // over all n * m1 * m2 values
+  double max_value = 0.0;         // max |H| of the reference
+  std::size_t values = 0;
+};
+
+// Metrics from accumulated sums; infinite PSNR for an exact reconstruction.
+PlaneMetrics metrics_from_sums(double sum_squared_error, double max_value, std::size_t n, std::size_t hrdf_size,
+                               double peak);
+// Reference plane against a reconstruction of the same shape.
+PlaneMetrics compare_planes(const HrdfPlane& reference, const HrdfPlane& reconstruction, double peak);
+// Reference plane against the reference decoder's reconstruction of `encoded`.
+PlaneMetrics compare_encoded(const HrdfPlane& reference, const EncodedPlane& encoded, double peak);
+// Decodes a whole plane (full resolution).
+HrdfPlane decode_plane(const EncodedPlane& encoded);
+
+} // namespace slf::cook

@@ -1,0 +1,73 @@
+// One plane of a compressed surface light field, as the runtime sees it: cluster ids (the
+// paper's chi), per-cluster dictionaries, and per-HRDF sparse or dense coefficients. The
+// cooker's codecs produce it, the .slf format stores it, and the CPU reference decoders
+// (decode.h) and the GPU shaders reconstruct from it.
+//
+// Dictionary layout of one cluster, by method (k = `atoms`, m = m1*m2):
+//   CEOB  k exemplar pairs, each U (m1 x m1, row-major, U(xi1, r)) then V (m2 x m2,
+//         row-major, V(xi2, c)); H = U S V^T (Eq. 1, 4).
+//   CPCA  the mean mu (m values), then V (m x k, row-major, V(alpha, j)), orthonormal
+//         columns (Eq. 3). Coefficients are projections onto V, so V is not scaled by the
+//         singular values; the product is the same as the paper's.
+//   K-SVD D (m x k, row-major, D(alpha, atom)), unit-norm atoms.
+//   SH    no dictionary: the real SH basis is analytic (sh_basis.h); one cluster, empty.
+// Coefficient index, by method:
+//   CEOB  r * m2 + c, the position of the non-zero in S (Eq. 4's S(t,1), S(t,2));
+//   CPCA  component j; K-SVD atom id; SH basis function l(l+1)+m.
+// Coefficients of an HRDF are stored in the order that makes a prefix the best truncation:
+// descending magnitude (CEOB, K-SVD), component order (CPCA), band order (SH). LOD levels
+// are prefixes (docs/codecs.md).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace slf {
+
+enum class Method : std::uint8_t { ceob = 0, cpca = 1, sh = 2, ksvd = 3 };
+inline constexpr int kMethodCount = 4;
+
+std::string_view method_name(Method m);
+
+struct Coefficient {
+  std::uint32_t index = 0;
+  float value = 0.0f;
+  friend bool operator==(const Coefficient&, const Coefficient&) = default;
+};
+
+struct EncodedPlane {
+  Method method = Method::ceob;
+  int m1 = 0; // angular resolution of the encoded data
+  int m2 = 0;
+  int subsample = 1;       // 1, or 2 where the plane was encoded at half angular resolution
+  std::uint32_t atoms = 0; // k: exemplar pairs, components, atoms or SH basis functions
+  std::vector<std::uint32_t> cluster_of;        // n: chi_i
+  std::vector<std::uint64_t> dictionary_offset; // clusters + 1
+  std::vector<float> dictionary;
+  std::vector<std::uint16_t> exemplar_of;        // CEOB: M_i as an index; empty otherwise
+  std::vector<std::uint64_t> coefficient_offset; // n + 1
+  std::vector<Coefficient> coefficients;
+
+  std::size_t n() const { return cluster_of.size(); }
+  std::size_t clusters() const { return dictionary_offset.empty() ? 0 : dictionary_offset.size() - 1; }
+  std::size_t hrdf_size() const { return static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2); }
+  // Angular resolution the decoders reconstruct (m * subsample).
+  int full_m1() const { return m1 * subsample; }
+  int full_m2() const { return m2 * subsample; }
+  const float* cluster_dictionary(std::size_t c) const { return dictionary.data() + dictionary_offset[c]; }
+  std::size_t coefficient_count(std::size_t i) const {
+    return static_cast<std::size_t>(coefficient_offset[i + 1] - coefficient_offset[i]);
+  }
+};
+
+// Dictionary floats one cluster needs for `method` at this resolution and atom count.
+std::size_t dictionary_size(Method method, int m1, int m2, std::uint32_t atoms);
+
+// Checks every count, offset and index so that the decoders can run without bounds checks.
+// Returns an empty string when valid, else what is wrong and where. Safe on any input.
+std::string validate(const EncodedPlane& plane);
+
+} // namespace slf

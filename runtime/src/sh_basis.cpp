@@ -1,0 +1,61 @@
+#include "slf/sh_basis.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace slf {
+namespace {
+
+// K_l^m for all l <= kShMaxBand, 0 <= m <= l, computed once.
+struct ShNormalization {
+  std::array<std::array<double, kShMaxBand + 1>, kShMaxBand + 1> k{};
+  ShNormalization() {
+    for (int l = 0; l <= kShMaxBand; ++l) {
+      for (int m = 0; m <= l; ++m) {
+        double ratio = 1.0; // (l-m)! / (l+m)!
+        for (int i = l - m + 1; i <= l + m; ++i) ratio /= static_cast<double>(i);
+        k[l][m] = std::sqrt((2.0 * l + 1.0) / (4.0 * std::numbers::pi) * ratio);
+      }
+    }
+  }
+};
+
+const ShNormalization& normalization() {
+  static const ShNormalization table;
+  return table;
+}
+
+} // namespace
+
+void sh_eval(glm::vec3 w, std::span<double> out) {
+  const std::size_t count = std::min<std::size_t>(out.size(), (kShMaxBand + 1) * (kShMaxBand + 1));
+  if (count == 0) return;
+  const auto& K = normalization().k;
+  const double x = w.x, y = w.y, z = std::clamp(static_cast<double>(w.z), -1.0, 1.0);
+  const double st = std::sqrt(std::max(0.0, 1.0 - z * z));
+  const double phi = std::atan2(y, x);
+  // Associated Legendre P_l^m(z) by the standard stable recurrences, column by column in m.
+  std::array<std::array<double, kShMaxBand + 1>, kShMaxBand + 1> P{};
+  P[0][0] = 1.0;
+  for (int m = 0; m <= kShMaxBand; ++m) {
+    if (m > 0) P[m][m] = P[m - 1][m - 1] * (2.0 * m - 1.0) * st;
+    if (m + 1 <= kShMaxBand) P[m + 1][m] = z * (2.0 * m + 1.0) * P[m][m];
+    for (int l = m + 2; l <= kShMaxBand; ++l)
+      P[l][m] = ((2.0 * l - 1.0) * z * P[l - 1][m] - (l + m - 1.0) * P[l - 2][m]) / (l - m);
+  }
+  for (std::size_t j = 0; j < count; ++j) {
+    const int l = static_cast<int>(std::sqrt(static_cast<double>(j)));
+    const int m = static_cast<int>(j) - l * (l + 1);
+    if (m == 0) {
+      out[j] = K[l][0] * P[l][0];
+    } else if (m > 0) {
+      out[j] = std::numbers::sqrt2 * K[l][m] * std::cos(m * phi) * P[l][m];
+    } else {
+      out[j] = std::numbers::sqrt2 * K[l][-m] * std::sin(-m * phi) * P[l][-m];
+    }
+  }
+}
+
+} // namespace slf
