@@ -10,6 +10,7 @@ add_executable(slf_runtime_tests
 )
 target_link_libraries(slf_runtime_tests PRIVATE slf::runtime GTest::gtest_main)
 slf_target_defaults(slf_runtime_tests)
+target_compile_options(slf_runtime_tests PRIVATE -Wno-conversion)
 gtest_discover_tests(slf_runtime_tests PROPERTIES LABELS "unit;runtime" DISCOVERY_TIMEOUT 60)
 
 add_executable(slf_cooker_tests

@@ -1,0 +1,61 @@
+#include "slf/cook/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "slf/decode.h"
+
+namespace slf::cook {
+namespace {
+
+double psnr(double peak, double error) {
+  if (error <= 0.0) return std::numeric_limits<double>::infinity();
+  return 20.0 * std::log10(peak / error);
+}
+
+} // namespace
+
+PlaneMetrics metrics_from_sums(double sum_squared_error, double max_value, std::size_t n, std::size_t hrdf_size,
+                               double peak) {
+  PlaneMetrics r;
+  r.sum_squared_error = sum_squared_error;
+  r.max_value = max_value;
+  r.values = n * hrdf_size;
+  if (n == 0 || hrdf_size == 0) return r;
+  r.rmse = std::sqrt(sum_squared_error / static_cast<double>(r.values));
+  // Eq. 5: the root of the mean over HRDFs of the squared Frobenius error.
+  r.psnr_eq5 = psnr(peak, std::sqrt(sum_squared_error / static_cast<double>(n)));
+  r.psnr = psnr(max_value, r.rmse);
+  return r;
+}
+
+PlaneMetrics compare_planes(const HrdfPlane& reference, const HrdfPlane& reconstruction, double peak) {
+  if (reference.n != reconstruction.n || reference.m1 != reconstruction.m1 || reference.m2 != reconstruction.m2)
+    throw std::invalid_argument(fmt::format("metrics: shapes differ ({} x {}x{} vs {} x {}x{})", reference.n,
+                                            reference.m1, reference.m2, reconstruction.n, reconstruction.m1,
+                                            reconstruction.m2));
+  double sse = 0.0, max_value = 0.0;
+  for (std::size_t j = 0; j < reference.values.size(); ++j) {
+    const double d = static_cast<double>(reference.values[j]) - reconstruction.values[j];
+    sse += d * d;
+    max_value = std::max(max_value, std::abs(static_cast<double>(reference.values[j])));
+  }
+  return metrics_from_sums(sse, max_value, reference.n, reference.hrdf_size(), peak);
+}
+
+HrdfPlane decode_plane(const EncodedPlane& encoded) {
+  HrdfPlane out(encoded.n(), encoded.full_m1(), encoded.full_m2());
+  for (std::size_t i = 0; i < out.n; ++i) decode_hrdf(encoded, i, out.hrdf(i));
+  return out;
+}
+
+PlaneMetrics compare_encoded(const HrdfPlane& reference, const EncodedPlane& encoded, double peak) {
+  return compare_planes(reference, decode_plane(encoded), peak);
+}
+
+} // namespace slf::cook

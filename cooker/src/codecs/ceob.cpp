@@ -1,0 +1,367 @@
+// CEOB codec. based on: Miandji et al. 2013, Section 4, Eq. 1 (energy), Eq. 2 (updates) and
+// Eq. 4 (reconstruction); Gurumoorthy et al. 2010 for the derivation of the updates.
+#include "slf/cook/codecs/ceob.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "slf/cook/kmeans.h"
+#include "slf/cook/random.h"
+
+namespace slf::cook {
+namespace {
+
+using Matrix = Eigen::MatrixXd;
+using RowMatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Annealing schedule. beta is expressed relative to the mean HRDF energy so the schedule
+// does not depend on the data's units.
+constexpr double kBetaStart = 0.5;
+constexpr double kBetaGrowth = 2.0;
+constexpr int kMaxLevels = 48;
+constexpr int kMaxSweepsPerLevel = 6;
+constexpr double kSweepTolerance = 1e-4; // relative change of the free energy
+constexpr double kNegligibleMembership = 1e-9;
+
+// One exemplar pair.
+struct Exemplar {
+  Matrix u; // m1 x m1
+  Matrix v; // m2 x m2
+};
+
+// A t-sparse coefficient matrix: the kept entries of U^T H V.
+struct SparseS {
+  std::vector<int> row, col;
+  std::vector<double> value;
+  double kept_energy = 0.0; // sum of value^2
+};
+
+// A random orthogonal matrix: Q of the QR decomposition of a Gaussian matrix.
+Matrix random_orthogonal(int size, Rng& rng) {
+  Matrix g(size, size);
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i < size; ++i) g(i, j) = rng.normal();
+  Eigen::HouseholderQR<Matrix> qr(g);
+  return qr.householderQ() * Matrix::Identity(size, size);
+}
+
+// The orthogonal factor of Y's polar decomposition, Y (Y^T Y)^(-1/2) = P W^T from the SVD
+// Y = P Sigma W^T (Eq. 2). Stable when Y is near singular, where the inverse square root is not.
+Matrix polar_factor(const Matrix& y) {
+  Eigen::JacobiSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
+// Keeps the t largest-magnitude entries of p (ties: lower flat index first), as S.
+SparseS sparsify(const Matrix& p, std::uint32_t t) {
+  const int rows = static_cast<int>(p.rows()), cols = static_cast<int>(p.cols());
+  const int count = rows * cols;
+  const int keep = std::min<int>(static_cast<int>(t), count);
+  std::vector<int> order(static_cast<std::size_t>(count));
+  std::iota(order.begin(), order.end(), 0);
+  // Row-major flat index r * cols + c, the EncodedPlane's coefficient index.
+  const auto magnitude = [&](int f) { return std::abs(p(f / cols, f % cols)); };
+  const auto before = [&](int a, int b) {
+    const double ma = magnitude(a), mb = magnitude(b);
+    return ma != mb ? ma > mb : a < b;
+  };
+  std::partial_sort(order.begin(), order.begin() + keep, order.end(), before);
+  SparseS s;
+  s.row.resize(static_cast<std::size_t>(keep));
+  s.col.resize(static_cast<std::size_t>(keep));
+  s.value.resize(static_cast<std::size_t>(keep));
+  for (int j = 0; j < keep; ++j) {
+    const int f = order[static_cast<std::size_t>(j)];
+    s.row[static_cast<std::size_t>(j)] = f / cols;
+    s.col[static_cast<std::size_t>(j)] = f % cols;
+    s.value[static_cast<std::size_t>(j)] = p(f / cols, f % cols);
+    s.kept_energy += s.value[static_cast<std::size_t>(j)] * s.value[static_cast<std::size_t>(j)];
+  }
+  return s;
+}
+
+// ||H - U S V^T||^2 for any S (not only the projection's own entries).
+double reconstruction_energy(const Matrix& h, const Exemplar& e, const SparseS& s) {
+  Matrix r = h;
+  for (std::size_t j = 0; j < s.value.size(); ++j) r.noalias() -= s.value[j] * e.u.col(s.row[j]) * e.v.col(s.col[j]).transpose();
+  return r.squaredNorm();
+}
+
+struct Trainer {
+  const std::vector<Matrix>& h; // training HRDFs, m1 x m2
+  std::uint32_t t;
+  std::vector<Exemplar> ex;
+  std::vector<std::vector<SparseS>> s; // [i][a]
+  Matrix energy;                       // E_ia
+  Matrix membership;                   // M_ia
+  std::vector<double> norm2;           // ||H_i||^2
+  double beta = 0.0;
+
+  std::size_t n() const { return h.size(); }
+  std::size_t k() const { return ex.size(); }
+
+  // S update for every (i, a), then E_ia by Parseval: ||H||^2 - ||S||^2 (the dropped
+  // coefficients' energy), exact because S holds projection entries and U, V are orthogonal.
+  void update_s() {
+    for (std::size_t i = 0; i < n(); ++i) {
+      for (std::size_t a = 0; a < k(); ++a) {
+        const Matrix p = ex[a].u.transpose() * h[i] * ex[a].v;
+        s[i][a] = sparsify(p, t);
+        energy(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a)) = std::max(0.0, norm2[i] - s[i][a].kept_energy);
+      }
+    }
+  }
+
+  // U_a = polar(Y_a), Y_a = sum_i M_ia H_i V_a S_ia^T (Eq. 2).
+  void update_u() {
+    for (std::size_t a = 0; a < k(); ++a) {
+      Matrix y = Matrix::Zero(ex[a].u.rows(), ex[a].u.cols());
+      for (std::size_t i = 0; i < n(); ++i) {
+        const double w = membership(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
+        if (w < kNegligibleMembership) continue;
+        const SparseS& si = s[i][a];
+        for (std::size_t j = 0; j < si.value.size(); ++j)
+          y.col(si.row[j]).noalias() += (w * si.value[j]) * (h[i] * ex[a].v.col(si.col[j]));
+      }
+      if (y.squaredNorm() > 0.0) ex[a].u = polar_factor(y);
+    }
+  }
+
+  // V_a = polar(Z_a), Z_a = sum_i M_ia H_i^T U_a S_ia (Eq. 2).
+  void update_v() {
+    for (std::size_t a = 0; a < k(); ++a) {
+      Matrix z = Matrix::Zero(ex[a].v.rows(), ex[a].v.cols());
+      for (std::size_t i = 0; i < n(); ++i) {
+        const double w = membership(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
+        if (w < kNegligibleMembership) continue;
+        const SparseS& si = s[i][a];
+        for (std::size_t j = 0; j < si.value.size(); ++j)
+          z.col(si.col[j]).noalias() += (w * si.value[j]) * (h[i].transpose() * ex[a].u.col(si.row[j]));
+      }
+      if (z.squaredNorm() > 0.0) ex[a].v = polar_factor(z);
+    }
+  }
+
+  // M_ia = 1 / sum_b exp(beta (E_ia - E_ib)) (Eq. 2), evaluated as a shifted softmax.
+  void update_m() {
+    for (Eigen::Index i = 0; i < membership.rows(); ++i) {
+      const double lowest = energy.row(i).minCoeff();
+      double total = 0.0;
+      for (Eigen::Index a = 0; a < membership.cols(); ++a) total += membership(i, a) = std::exp(-beta * (energy(i, a) - lowest));
+      membership.row(i) /= total;
+    }
+  }
+
+  // The free energy with E recomputed from the current U, S, V (used when recording).
+  double free_energy_exact() const {
+    double f = 0.0;
+    for (std::size_t i = 0; i < n(); ++i)
+      for (std::size_t a = 0; a < k(); ++a) {
+        const double w = membership(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
+        f += w * reconstruction_energy(h[i], ex[a], s[i][a]);
+        if (w > 0.0) f += w * std::log(w) / beta;
+      }
+    return f;
+  }
+
+  // The free energy from the cached E (valid right after update_s).
+  double free_energy_cached() const {
+    double f = 0.0;
+    for (Eigen::Index i = 0; i < membership.rows(); ++i)
+      for (Eigen::Index a = 0; a < membership.cols(); ++a) {
+        const double w = membership(i, a);
+        f += w * energy(i, a);
+        if (w > 0.0) f += w * std::log(w) / beta;
+      }
+    return f;
+  }
+
+  double binariness() const {
+    return (membership.array() - membership.array().round()).square().sum() / static_cast<double>(n());
+  }
+};
+
+std::vector<float> pack_dictionary(const std::vector<Exemplar>& ex) {
+  std::vector<float> out;
+  for (const Exemplar& e : ex) {
+    for (const Matrix* m : {&e.u, &e.v})
+      for (Eigen::Index r = 0; r < m->rows(); ++r)
+        for (Eigen::Index c = 0; c < m->cols(); ++c) out.push_back(static_cast<float>((*m)(r, c)));
+  }
+  return out;
+}
+
+class CeobCodec final : public Codec {
+public:
+  Method method() const override { return Method::ceob; }
+
+  void check(const CodecParams& p, int m1, int m2) const override {
+    if (m1 <= 0 || m2 <= 0) throw std::invalid_argument(fmt::format("CEOB: angular resolution {}x{} is empty", m1, m2));
+    const auto m = static_cast<std::uint32_t>(m1 * m2);
+    if (p.k == 0 || p.k > 65535)
+      throw std::invalid_argument(fmt::format("CEOB: k = {} exemplar pairs is out of range [1, 65535]", p.k));
+    if (p.t == 0 || p.t > m)
+      throw std::invalid_argument(fmt::format("CEOB: t = {} coefficients is out of range [1, {}] (m1*m2)", p.t, m));
+    if (!(p.epsilon >= 0.0) || !std::isfinite(p.epsilon))
+      throw std::invalid_argument(fmt::format("CEOB: epsilon = {} must be a finite value >= 0", p.epsilon));
+    if (!(p.peak > 0.0) || !std::isfinite(p.peak))
+      throw std::invalid_argument(fmt::format("CEOB: peak = {} must be finite and > 0", p.peak));
+    if (!(p.train_fraction > 0.0 && p.train_fraction <= 1.0))
+      throw std::invalid_argument(fmt::format("CEOB: training fraction {} is out of range (0, 1]", p.train_fraction));
+    if (!(p.membership_tolerance > 0.0 && p.membership_tolerance < 1.0))
+      throw std::invalid_argument(
+          fmt::format("CEOB: membership tolerance {} is out of range (0, 1)", p.membership_tolerance));
+  }
+
+  std::uint32_t atoms(const CodecParams& p) const override { return p.k; }
+
+  std::vector<float> train(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed) const override {
+    return train_ceob(cluster, p, seed);
+  }
+
+  HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf, const CodecParams& p, int m1,
+                  int m2) const override {
+    const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
+    const std::size_t pair = static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2;
+    const Eigen::Map<const RowMatrixF> h(hrdf.data(), m1, m2);
+    const Eigen::MatrixXd hd = h.cast<double>();
+    const double total = hd.squaredNorm();
+    // Error budget: RMSE over the m values <= epsilon * peak, i.e. SSE <= m (epsilon peak)^2.
+    const double budget = static_cast<double>(m) * p.epsilon * p.epsilon * p.peak * p.peak;
+
+    HrdfCode best;
+    std::size_t best_count = std::numeric_limits<std::size_t>::max();
+    double best_error = std::numeric_limits<double>::infinity();
+    for (std::uint32_t a = 0; a < p.k; ++a) {
+      const float* base = dictionary.data() + pair * a;
+      const Eigen::Map<const RowMatrixF> u(base, m1, m1);
+      const Eigen::Map<const RowMatrixF> v(base + static_cast<std::size_t>(m1) * m1, m2, m2);
+      const Matrix proj = u.cast<double>().transpose() * hd * v.cast<double>();
+      // Greedy nullification: with all m coefficients sorted by magnitude, dropping the
+      // smallest ones costs exactly their squares (Parseval). Keep the shortest prefix whose
+      // dropped energy fits the budget, at most t long.
+      const SparseS all = sparsify(proj, static_cast<std::uint32_t>(m));
+      double kept = 0.0;
+      std::size_t count = 0;
+      double error = total;
+      const std::size_t cap = std::min<std::size_t>(p.t, m);
+      while (count < cap && error > budget && all.value[count] != 0.0) {
+        kept += all.value[count] * all.value[count];
+        ++count;
+        error = std::max(0.0, total - kept);
+      }
+      if (count < best_count || (count == best_count && error < best_error)) {
+        best_count = count;
+        best_error = error;
+        best.exemplar = static_cast<std::uint16_t>(a);
+        best.coefficients.resize(count);
+        for (std::size_t j = 0; j < count; ++j)
+          best.coefficients[j] = {static_cast<std::uint32_t>(all.row[j] * m2 + all.col[j]), static_cast<float>(all.value[j])};
+      }
+    }
+    return best;
+  }
+
+  std::size_t byte_cost(const EncodedPlane& plane) const override {
+    std::uint32_t max_count = 0;
+    for (std::size_t i = 0; i < plane.n(); ++i) max_count = std::max<std::uint32_t>(max_count, static_cast<std::uint32_t>(plane.coefficient_count(i)));
+    const unsigned position_bits = index_bits(static_cast<std::uint64_t>(plane.m1)) + index_bits(static_cast<std::uint64_t>(plane.m2));
+    return plane.dictionary.size() * 2                                   // fp16 exemplar pairs
+           + plane.coefficients.size() * 2                               // fp16 values
+           + packed_bytes(plane.coefficients.size(), position_bits)      // (row, column) of each
+           + packed_bytes(plane.n(), index_bits(plane.atoms))            // exemplar id M_i
+           + coefficient_count_bytes(plane, max_count) + cluster_id_bytes(plane);
+  }
+};
+
+} // namespace
+
+std::size_t ceob_training_size(std::size_t nc, const CodecParams& params) {
+  const auto fraction = static_cast<std::size_t>(std::ceil(params.train_fraction * static_cast<double>(nc)));
+  return std::clamp<std::size_t>(std::max<std::size_t>(fraction, std::min<std::size_t>(nc, params.k)), 1, nc);
+}
+
+std::vector<float> train_ceob(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, CeobTrace* trace,
+                              bool record) {
+  const std::size_t nc = cluster.count();
+  if (nc == 0) throw std::invalid_argument("CEOB: cannot train on an empty cluster");
+  const int m1 = cluster.m1, m2 = cluster.m2;
+
+  // The training subset: K-Means++ seeding inside the cluster picks HRDFs that are far apart
+  // radiometrically, so rare highlights are represented (Section 4).
+  const std::size_t count = ceob_training_size(nc, p);
+  const std::vector<std::size_t> picked = kmeanspp_seed(cluster, count, derive_seed(seed, 1));
+  std::vector<Matrix> h;
+  h.reserve(count);
+  for (std::size_t i : picked) {
+    const Eigen::Map<const RowMatrixF> hi(cluster.hrdf(i).data(), m1, m2);
+    h.push_back(hi.cast<double>());
+  }
+
+  Rng rng(derive_seed(seed, 2));
+  Trainer tr{h, p.t, {}, {}, {}, {}, {}, 0.0};
+  tr.ex.resize(p.k);
+  for (Exemplar& e : tr.ex) {
+    e.u = random_orthogonal(m1, rng);
+    e.v = random_orthogonal(m2, rng);
+  }
+  tr.s.assign(count, std::vector<SparseS>(p.k));
+  tr.energy = Matrix::Zero(static_cast<Eigen::Index>(count), p.k);
+  tr.membership = Matrix::Constant(static_cast<Eigen::Index>(count), p.k, 1.0 / p.k);
+  tr.norm2.resize(count);
+  double mean_energy = 0.0;
+  for (std::size_t i = 0; i < count; ++i) mean_energy += tr.norm2[i] = h[i].squaredNorm();
+  mean_energy /= static_cast<double>(count);
+
+  CeobTrace local;
+  CeobTrace& out = trace ? *trace : local;
+  out = {};
+  out.training_size = count;
+  if (!(mean_energy > 0.0)) return pack_dictionary(tr.ex); // all-black cluster: any basis is exact
+
+  const auto note = [&](int level) {
+    if (!record) return;
+    out.free_energy.push_back(tr.free_energy_exact());
+    out.level.push_back(level);
+  };
+
+  tr.beta = kBetaStart / mean_energy;
+  tr.update_s();
+  for (int level = 0; level < kMaxLevels; ++level) {
+    out.levels = level + 1;
+    note(level);
+    double previous = tr.free_energy_cached();
+    for (int sweep = 0; sweep < kMaxSweepsPerLevel; ++sweep) {
+      ++out.sweeps;
+      tr.update_u();
+      note(level);
+      tr.update_v();
+      note(level);
+      tr.update_s();
+      note(level);
+      tr.update_m();
+      note(level);
+      const double current = tr.free_energy_cached();
+      const double change = std::abs(previous - current) / std::max(std::abs(previous), 1e-300);
+      previous = current;
+      if (change < kSweepTolerance) break;
+    }
+    if (tr.binariness() < p.membership_tolerance) break;
+    tr.beta *= kBetaGrowth;
+  }
+  out.binariness = tr.binariness();
+  return pack_dictionary(tr.ex);
+}
+
+const Codec& ceob_codec() {
+  static const CeobCodec codec;
+  return codec;
+}
+
+} // namespace slf::cook

@@ -44,9 +44,13 @@ public:
   }
   // Uniform in [0, 1), 53 bits.
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  // Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; the tiny bias is irrelevant here).
+  // Uniform integer in [0, n), n > 0, unbiased (rejects the top partial range).
   std::uint64_t below(std::uint64_t n) {
-    return static_cast<std::uint64_t>((static_cast<unsigned __int128>(next()) * n) >> 64);
+    const std::uint64_t threshold = (0 - n) % n; // 2^64 mod n
+    for (;;) {
+      const std::uint64_t x = next();
+      if (x >= threshold) return x % n;
+    }
   }
   // Standard normal (Box-Muller; one value per call, for simplicity over speed).
   double normal() {
