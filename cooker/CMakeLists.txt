@@ -5,6 +5,7 @@ add_library(slf_cooker
   src/codec_registry.cpp
   src/kmeans.cpp
   src/encode_plane.cpp
+  src/encode_slf.cpp
   src/metrics.cpp
   src/synthetic_fig4.cpp
   src/npy_io.cpp

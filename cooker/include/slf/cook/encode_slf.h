@@ -1,0 +1,45 @@
+// Encoding a whole object: the three YCbCr planes, each clustered and encoded with its own
+// parameters (the paper's defaults: t = 32 for Y, 16 for Cb and Cr, k = 16), optionally at
+// half angular resolution for the chroma planes (as video subsamples chroma, Section 1).
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+#include "slf/cook/encode_plane.h"
+#include "slf/cook/metrics.h"
+#include "slf/raw_slf.h"
+
+namespace slf::cook {
+
+struct PlaneParams {
+  CodecParams codec;
+  bool subsample_2x = false; // encode at (m1/2) x (m2/2); decoders upsample (nearest)
+};
+
+struct SlfEncodeParams {
+  Method method = Method::ceob;
+  std::size_t clusters = 8; // tau, per plane
+  std::array<PlaneParams, 3> planes{PlaneParams{CodecParams{.k = 16, .t = 32}},
+                                    PlaneParams{CodecParams{.k = 16, .t = 16}},
+                                    PlaneParams{CodecParams{.k = 16, .t = 16}}};
+  EncodeOptions options;
+};
+
+struct EncodedSlf {
+  std::array<EncodedPlane, 3> planes;
+  std::array<PlaneMetrics, 3> metrics; // each plane against its full-resolution reference
+  std::array<std::size_t, 3> bytes{};  // Codec::byte_cost per plane
+  PlaneMetrics rgb;                    // the object: linear RGB reconstruction vs reference
+  double seconds = 0.0;                // clustering + training + encoding
+  std::size_t total_bytes() const { return bytes[0] + bytes[1] + bytes[2]; }
+};
+
+// Clusters and encodes every plane of `slf`; each plane's CodecParams::peak is set from
+// slf.peak. Throws std::invalid_argument for bad parameters (naming the plane).
+EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params);
+
+// Uncompressed size of the planes at fp16, for compression ratios.
+std::size_t raw_bytes_fp16(const RawSlf& slf);
+
+} // namespace slf::cook
