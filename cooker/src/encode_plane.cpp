@@ -1,6 +1,7 @@
 #include "slf/cook/encode_plane.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -11,6 +12,23 @@
 #include "slf/cook/random.h"
 
 namespace slf::cook {
+namespace {
+
+float to_fp16(float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); }
+
+// Rounds values to fp16. Radiance beyond 65504 has no fp16 representation: that is an error
+// for the caller to see (scale the scene's units), never a silent clamp.
+void round_values_to_fp16(std::vector<float>& values, const char* what, std::size_t cluster) {
+  for (std::size_t j = 0; j < values.size(); ++j) {
+    const float v = values[j];
+    values[j] = to_fp16(v);
+    if (!std::isfinite(values[j]))
+      throw std::runtime_error(
+          fmt::format("cluster {} {} value {} = {} is outside the fp16 range (|x| <= 65504)", cluster, what, j, v));
+  }
+}
+
+} // namespace
 
 EncodedPlane encode_plane(const HrdfPlane& plane, std::span<const std::uint32_t> cluster_of, const Codec& codec,
                           const CodecParams& params, const EncodeOptions& options) {
@@ -54,6 +72,9 @@ EncodedPlane encode_plane(const HrdfPlane& plane, std::span<const std::uint32_t>
       }
       const HrdfSet set{gathered, plane.m1, plane.m2};
       dictionaries[c] = codec.train(set, params, derive_seed(options.seed, c));
+      // Encode against the dictionary the runtime will decode with, so the coefficients
+      // absorb the dictionary's rounding.
+      if (options.round_to_fp16) round_values_to_fp16(dictionaries[c], "dictionary", c);
       tbb::parallel_for(std::size_t{0}, members[c].size(), [&](std::size_t k) {
         codes[members[c][k]] = codec.encode(dictionaries[c], set.hrdf(k), params, plane.m1, plane.m2);
       });
@@ -79,9 +100,13 @@ EncodedPlane encode_plane(const HrdfPlane& plane, std::span<const std::uint32_t>
 }
 
 void round_to_fp16(EncodedPlane& plane) {
-  const auto round = [](float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); };
-  for (float& v : plane.dictionary) v = round(v);
-  for (Coefficient& c : plane.coefficients) c.value = round(c.value);
+  round_values_to_fp16(plane.dictionary, "dictionary", 0);
+  for (std::size_t j = 0; j < plane.coefficients.size(); ++j) {
+    const float v = plane.coefficients[j].value;
+    plane.coefficients[j].value = to_fp16(v);
+    if (!std::isfinite(plane.coefficients[j].value))
+      throw std::runtime_error(fmt::format("coefficient {} = {} is outside the fp16 range (|x| <= 65504)", j, v));
+  }
 }
 
 } // namespace slf::cook

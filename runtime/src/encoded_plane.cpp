@@ -57,12 +57,17 @@ std::string validate(const EncodedPlane& p) {
   if (p.coefficient_offset.size() != n + 1 || p.coefficient_offset.front() != 0 ||
       p.coefficient_offset.back() != p.coefficients.size())
     return "coefficient offsets do not span the coefficients";
-  const std::uint64_t index_limit = p.method == Method::ceob ? p.hrdf_size() : p.atoms;
   for (std::size_t i = 0; i < n; ++i) {
     if (p.coefficient_offset[i + 1] < p.coefficient_offset[i]) return fmt::format("HRDF {}: offsets decrease", i);
     for (std::uint64_t j = p.coefficient_offset[i]; j < p.coefficient_offset[i + 1]; ++j) {
       const Coefficient& c = p.coefficients[j];
-      if (c.index >= index_limit) return fmt::format("HRDF {}: coefficient index {} >= {}", i, c.index, index_limit);
+      if (p.method == Method::ceob) {
+        if (ceob_row(c.index) >= static_cast<std::uint32_t>(p.m1) || ceob_col(c.index) >= static_cast<std::uint32_t>(p.m2))
+          return fmt::format("HRDF {}: coefficient position ({}, {}) outside {}x{}", i, ceob_row(c.index),
+                             ceob_col(c.index), p.m1, p.m2);
+      } else if (c.index >= p.atoms) {
+        return fmt::format("HRDF {}: coefficient index {} >= {}", i, c.index, p.atoms);
+      }
       if (!std::isfinite(c.value)) return fmt::format("HRDF {}: coefficient {} is not finite", i, j);
     }
   }

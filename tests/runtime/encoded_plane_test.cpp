@@ -28,7 +28,7 @@ EncodedPlane tiny_ceob() {
   }
   p.dictionary_offset = {0, p.dictionary.size()};
   p.exemplar_of = {0, 1};
-  p.coefficients = {{1 * 2 + 0, 3.0f}, {3 * 2 + 1, -1.5f}, {0, 2.0f}};
+  p.coefficients = {{ceob_index(1, 0), 3.0f}, {ceob_index(3, 1), -1.5f}, {ceob_index(0, 0), 2.0f}};
   p.coefficient_offset = {0, 2, 3};
   return p;
 }
@@ -92,7 +92,8 @@ TEST(EncodedPlane, ValidateRejectsEachKindOfDamage) {
   EXPECT_NE(broken([](EncodedPlane& p) { p.cluster_of[1] = 1; }), "");
   EXPECT_NE(broken([](EncodedPlane& p) { p.exemplar_of[0] = 2; }), "");
   EXPECT_NE(broken([](EncodedPlane& p) { p.exemplar_of.pop_back(); }), "");
-  EXPECT_NE(broken([](EncodedPlane& p) { p.coefficients[0].index = 8; }), "");
+  EXPECT_NE(broken([](EncodedPlane& p) { p.coefficients[0].index = ceob_index(4, 0); }), "");
+  EXPECT_NE(broken([](EncodedPlane& p) { p.coefficients[0].index = ceob_index(0, 2); }), "");
   EXPECT_NE(broken([](EncodedPlane& p) { p.coefficients[0].value = std::numeric_limits<float>::quiet_NaN(); }), "");
   EXPECT_NE(broken([](EncodedPlane& p) { p.coefficient_offset[1] = 7; }), "");
   EXPECT_NE(broken([](EncodedPlane& p) { p.coefficient_offset.back() = 2; }), "");

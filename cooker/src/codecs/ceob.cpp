@@ -18,6 +18,7 @@ namespace slf::cook {
 namespace {
 
 using Matrix = Eigen::MatrixXd;
+using MatrixF = Eigen::MatrixXf;
 using RowMatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Annealing schedule. beta is expressed relative to the mean HRDF energy so the schedule
@@ -25,14 +26,20 @@ using RowMatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 constexpr double kBetaStart = 0.5;
 constexpr double kBetaGrowth = 2.0;
 constexpr int kMaxLevels = 48;
-constexpr int kMaxSweepsPerLevel = 6;
-constexpr double kSweepTolerance = 1e-4; // relative change of the free energy
+constexpr int kMaxSweepsPerLevel = 4;
+constexpr double kSweepTolerance = 1e-3; // relative change of the free energy
 constexpr double kNegligibleMembership = 1e-9;
 
-// One exemplar pair.
+// One exemplar pair. The projections (the bulk of the work) run in float on uf/vf; the
+// Procrustes updates accumulate and factor in double.
 struct Exemplar {
   Matrix u; // m1 x m1
   Matrix v; // m2 x m2
+  MatrixF uf, vf;
+  void refresh() {
+    uf = u.cast<float>();
+    vf = v.cast<float>();
+  }
 };
 
 // A t-sparse coefficient matrix: the kept entries of U^T H V.
@@ -58,17 +65,21 @@ Matrix polar_factor(const Matrix& y) {
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
-// Keeps the t largest-magnitude entries of p (ties: lower flat index first), as S.
-SparseS sparsify(const Matrix& p, std::uint32_t t) {
+// Keeps the t largest-magnitude entries of p (ties: lower row-major position first), as S.
+template <class Mat>
+SparseS sparsify(const Mat& p, std::uint32_t t) {
   const int rows = static_cast<int>(p.rows()), cols = static_cast<int>(p.cols());
   const int count = rows * cols;
   const int keep = std::min<int>(static_cast<int>(t), count);
-  std::vector<int> order(static_cast<std::size_t>(count));
+  thread_local std::vector<int> order;
+  thread_local std::vector<float> magnitude;
+  order.resize(static_cast<std::size_t>(count));
+  magnitude.resize(static_cast<std::size_t>(count));
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) magnitude[static_cast<std::size_t>(r * cols + c)] = static_cast<float>(std::abs(p(r, c)));
   std::iota(order.begin(), order.end(), 0);
-  // Row-major flat index r * cols + c, the EncodedPlane's coefficient index.
-  const auto magnitude = [&](int f) { return std::abs(p(f / cols, f % cols)); };
   const auto before = [&](int a, int b) {
-    const double ma = magnitude(a), mb = magnitude(b);
+    const float ma = magnitude[static_cast<std::size_t>(a)], mb = magnitude[static_cast<std::size_t>(b)];
     return ma != mb ? ma > mb : a < b;
   };
   std::partial_sort(order.begin(), order.begin() + keep, order.end(), before);
@@ -78,10 +89,11 @@ SparseS sparsify(const Matrix& p, std::uint32_t t) {
   s.value.resize(static_cast<std::size_t>(keep));
   for (int j = 0; j < keep; ++j) {
     const int f = order[static_cast<std::size_t>(j)];
-    s.row[static_cast<std::size_t>(j)] = f / cols;
-    s.col[static_cast<std::size_t>(j)] = f % cols;
-    s.value[static_cast<std::size_t>(j)] = p(f / cols, f % cols);
-    s.kept_energy += s.value[static_cast<std::size_t>(j)] * s.value[static_cast<std::size_t>(j)];
+    const auto jj = static_cast<std::size_t>(j);
+    s.row[jj] = f / cols;
+    s.col[jj] = f % cols;
+    s.value[jj] = static_cast<double>(p(f / cols, f % cols));
+    s.kept_energy += s.value[jj] * s.value[jj];
   }
   return s;
 }
@@ -94,7 +106,8 @@ double reconstruction_energy(const Matrix& h, const Exemplar& e, const SparseS& 
 }
 
 struct Trainer {
-  const std::vector<Matrix>& h; // training HRDFs, m1 x m2
+  const std::vector<Matrix>& h;   // training HRDFs, m1 x m2
+  const std::vector<MatrixF>& hf; // the same in float, for the projections
   std::uint32_t t;
   std::vector<Exemplar> ex;
   std::vector<std::vector<SparseS>> s; // [i][a]
@@ -111,7 +124,7 @@ struct Trainer {
   void update_s() {
     for (std::size_t i = 0; i < n(); ++i) {
       for (std::size_t a = 0; a < k(); ++a) {
-        const Matrix p = ex[a].u.transpose() * h[i] * ex[a].v;
+        const MatrixF p = ex[a].uf.transpose() * hf[i] * ex[a].vf;
         s[i][a] = sparsify(p, t);
         energy(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a)) = std::max(0.0, norm2[i] - s[i][a].kept_energy);
       }
@@ -130,6 +143,7 @@ struct Trainer {
           y.col(si.row[j]).noalias() += (w * si.value[j]) * (h[i] * ex[a].v.col(si.col[j]));
       }
       if (y.squaredNorm() > 0.0) ex[a].u = polar_factor(y);
+      ex[a].refresh();
     }
   }
 
@@ -145,6 +159,7 @@ struct Trainer {
           z.col(si.col[j]).noalias() += (w * si.value[j]) * (h[i].transpose() * ex[a].u.col(si.row[j]));
       }
       if (z.squaredNorm() > 0.0) ex[a].v = polar_factor(z);
+      ex[a].refresh();
     }
   }
 
@@ -230,8 +245,7 @@ public:
     const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
     const std::size_t pair = static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2;
     const Eigen::Map<const RowMatrixF> h(hrdf.data(), m1, m2);
-    const Eigen::MatrixXd hd = h.cast<double>();
-    const double total = hd.squaredNorm();
+    const double total = h.cast<double>().squaredNorm();
     // Error budget: RMSE over the m values <= epsilon * peak, i.e. SSE <= m (epsilon peak)^2.
     const double budget = static_cast<double>(m) * p.epsilon * p.epsilon * p.peak * p.peak;
 
@@ -242,15 +256,15 @@ public:
       const float* base = dictionary.data() + pair * a;
       const Eigen::Map<const RowMatrixF> u(base, m1, m1);
       const Eigen::Map<const RowMatrixF> v(base + static_cast<std::size_t>(m1) * m1, m2, m2);
-      const Matrix proj = u.cast<double>().transpose() * hd * v.cast<double>();
-      // Greedy nullification: with all m coefficients sorted by magnitude, dropping the
+      const MatrixF proj = u.transpose() * h * v;
+      // Greedy nullification: with the coefficients sorted by magnitude, dropping the
       // smallest ones costs exactly their squares (Parseval). Keep the shortest prefix whose
       // dropped energy fits the budget, at most t long.
-      const SparseS all = sparsify(proj, static_cast<std::uint32_t>(m));
+      const std::size_t cap = std::min<std::size_t>(p.t, m);
+      const SparseS all = sparsify(proj, static_cast<std::uint32_t>(cap));
       double kept = 0.0;
       std::size_t count = 0;
       double error = total;
-      const std::size_t cap = std::min<std::size_t>(p.t, m);
       while (count < cap && error > budget && all.value[count] != 0.0) {
         kept += all.value[count] * all.value[count];
         ++count;
@@ -262,7 +276,7 @@ public:
         best.exemplar = static_cast<std::uint16_t>(a);
         best.coefficients.resize(count);
         for (std::size_t j = 0; j < count; ++j)
-          best.coefficients[j] = {static_cast<std::uint32_t>(all.row[j] * m2 + all.col[j]), static_cast<float>(all.value[j])};
+          best.coefficients[j] = {ceob_index(static_cast<std::uint32_t>(all.row[j]), static_cast<std::uint32_t>(all.col[j])), static_cast<float>(all.value[j])};
       }
     }
     return best;
@@ -298,18 +312,22 @@ std::vector<float> train_ceob(const HrdfSet& cluster, const CodecParams& p, std:
   const std::size_t count = ceob_training_size(nc, p);
   const std::vector<std::size_t> picked = kmeanspp_seed(cluster, count, derive_seed(seed, 1));
   std::vector<Matrix> h;
+  std::vector<MatrixF> hf;
   h.reserve(count);
+  hf.reserve(count);
   for (std::size_t i : picked) {
     const Eigen::Map<const RowMatrixF> hi(cluster.hrdf(i).data(), m1, m2);
+    hf.push_back(hi);
     h.push_back(hi.cast<double>());
   }
 
   Rng rng(derive_seed(seed, 2));
-  Trainer tr{h, p.t, {}, {}, {}, {}, {}, 0.0};
+  Trainer tr{h, hf, p.t, {}, {}, {}, {}, {}, 0.0};
   tr.ex.resize(p.k);
   for (Exemplar& e : tr.ex) {
     e.u = random_orthogonal(m1, rng);
     e.v = random_orthogonal(m2, rng);
+    e.refresh();
   }
   tr.s.assign(count, std::vector<SparseS>(p.k));
   tr.energy = Matrix::Zero(static_cast<Eigen::Index>(count), p.k);

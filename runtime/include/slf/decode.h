@@ -2,8 +2,9 @@
 // the cooker uses to measure its own reconstructions.
 //
 // Preconditions: `plane` passed validate() (encoded_plane.h) and i < plane.n(); cells are in
-// the full resolution (full_m1() x full_m2()). Under these, the functions never fail, never
-// allocate (except decode_hrdf's caller-provided span) and are safe to call from any thread.
+// the full resolution (full_m1() x full_m2()). Under these, the functions never fail and are
+// safe to call from any thread; decode_sample never allocates, decode_hrdf only grows a
+// thread-local scratch buffer for subsampled planes.
 #pragma once
 
 #include <cstddef>

@@ -12,7 +12,8 @@
 //   K-SVD D (m x k, row-major, D(alpha, atom)), unit-norm atoms.
 //   SH    no dictionary: the real SH basis is analytic (sh_basis.h); one cluster, empty.
 // Coefficient index, by method:
-//   CEOB  r * m2 + c, the position of the non-zero in S (Eq. 4's S(t,1), S(t,2));
+//   CEOB  (r << 16) | c, the position of the non-zero in S (Eq. 4's S(t,1), S(t,2)); packed
+//         so that decoding needs a shift and a mask, not a division (m1, m2 <= 4096);
 //   CPCA  component j; K-SVD atom id; SH basis function l(l+1)+m.
 // Coefficients of an HRDF are stored in the order that makes a prefix the best truncation:
 // descending magnitude (CEOB, K-SVD), component order (CPCA), band order (SH). LOD levels
@@ -28,6 +29,11 @@
 namespace slf {
 
 enum class Method : std::uint8_t { ceob = 0, cpca = 1, sh = 2, ksvd = 3 };
+
+// CEOB coefficient positions (see above).
+constexpr std::uint32_t ceob_index(std::uint32_t row, std::uint32_t col) { return (row << 16) | col; }
+constexpr std::uint32_t ceob_row(std::uint32_t index) { return index >> 16; }
+constexpr std::uint32_t ceob_col(std::uint32_t index) { return index & 0xFFFFu; }
 inline constexpr int kMethodCount = 4;
 
 std::string_view method_name(Method m);

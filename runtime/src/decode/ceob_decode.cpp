@@ -24,23 +24,21 @@ float ceob_decode_sample(const EncodedPlane& p, std::size_t i, int xi1, int xi2)
   const ExemplarView e = exemplar(p, i);
   const float* urow = e.u + static_cast<std::size_t>(xi1) * p.m1;
   const float* vrow = e.v + static_cast<std::size_t>(xi2) * p.m2;
-  const auto m2 = static_cast<std::uint32_t>(p.m2);
   float sum = 0.0f;
   for (std::uint64_t j = p.coefficient_offset[i]; j < p.coefficient_offset[i + 1]; ++j) {
     const Coefficient& c = p.coefficients[j];
-    sum += urow[c.index / m2] * c.value * vrow[c.index % m2];
+    sum += urow[ceob_row(c.index)] * c.value * vrow[ceob_col(c.index)];
   }
   return sum;
 }
 
 void ceob_decode_hrdf(const EncodedPlane& p, std::size_t i, std::span<float> out) {
   const ExemplarView e = exemplar(p, i);
-  const auto m2 = static_cast<std::uint32_t>(p.m2);
   for (float& x : out) x = 0.0f;
   // Each non-zero s at (r, c) adds s * U(:, r) V(:, c)^T: a rank-one outer product.
   for (std::uint64_t j = p.coefficient_offset[i]; j < p.coefficient_offset[i + 1]; ++j) {
     const Coefficient& c = p.coefficients[j];
-    const std::uint32_t r = c.index / m2, col = c.index % m2;
+    const std::uint32_t r = ceob_row(c.index), col = ceob_col(c.index);
     for (int a = 0; a < p.m1; ++a) {
       const float us = e.u[static_cast<std::size_t>(a) * p.m1 + r] * c.value;
       float* row = out.data() + static_cast<std::size_t>(a) * p.m2;

@@ -144,7 +144,7 @@ TEST(Ceob, PicksTheSparsestExemplar) {
   const HrdfCode code = ceob_codec().encode(dict, h, params, m1, m2);
   EXPECT_EQ(code.exemplar, 1);
   ASSERT_EQ(code.coefficients.size(), 2u);
-  EXPECT_EQ(code.coefficients[0].index, 1u * 4 + 2);
+  EXPECT_EQ(code.coefficients[0].index, ceob_index(1, 2));
   EXPECT_FLOAT_EQ(code.coefficients[0].value, 5.0f);
 }
 
