@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -61,7 +62,7 @@ Matrix random_orthogonal(int size, Rng& rng) {
 // The orthogonal factor of Y's polar decomposition, Y (Y^T Y)^(-1/2) = P W^T from the SVD
 // Y = P Sigma W^T (Eq. 2). Stable when Y is near singular, where the inverse square root is not.
 Matrix polar_factor(const Matrix& y) {
-  Eigen::JacobiSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::BDCSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
@@ -71,18 +72,27 @@ SparseS sparsify(const Mat& p, std::uint32_t t) {
   const int rows = static_cast<int>(p.rows()), cols = static_cast<int>(p.cols());
   const int count = rows * cols;
   const int keep = std::min<int>(static_cast<int>(t), count);
+  thread_local std::vector<float> magnitude, scratch;
   thread_local std::vector<int> order;
-  thread_local std::vector<float> magnitude;
-  order.resize(static_cast<std::size_t>(count));
   magnitude.resize(static_cast<std::size_t>(count));
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) magnitude[static_cast<std::size_t>(r * cols + c)] = static_cast<float>(std::abs(p(r, c)));
-  std::iota(order.begin(), order.end(), 0);
-  const auto before = [&](int a, int b) {
+  // The keep-th largest magnitude by selection on a contiguous copy, then one ordered scan:
+  // everything above it, then ties at it in position order, so ties keep lower positions.
+  order.clear();
+  if (keep > 0) {
+    scratch.assign(magnitude.begin(), magnitude.end());
+    std::nth_element(scratch.begin(), scratch.begin() + (keep - 1), scratch.end(), std::greater<>());
+    const float threshold = scratch[static_cast<std::size_t>(keep - 1)];
+    for (int f = 0; f < count; ++f)
+      if (magnitude[static_cast<std::size_t>(f)] > threshold) order.push_back(f);
+    for (int f = 0; f < count && static_cast<int>(order.size()) < keep; ++f)
+      if (magnitude[static_cast<std::size_t>(f)] == threshold) order.push_back(f);
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
     const float ma = magnitude[static_cast<std::size_t>(a)], mb = magnitude[static_cast<std::size_t>(b)];
     return ma != mb ? ma > mb : a < b;
-  };
-  std::partial_sort(order.begin(), order.begin() + keep, order.end(), before);
+  });
   SparseS s;
   s.row.resize(static_cast<std::size_t>(keep));
   s.col.resize(static_cast<std::size_t>(keep));
