@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "slf/sh_basis.h"
+
 namespace slf {
 
 std::string_view method_name(Method m) {
@@ -34,6 +36,9 @@ std::string validate(const EncodedPlane& p) {
     return fmt::format("angular resolution {}x{} out of range", p.m1, p.m2);
   if (p.subsample != 1 && p.subsample != 2) return fmt::format("subsample {} is not 1 or 2", p.subsample);
   if (p.atoms == 0) return "atom count is 0";
+  if (p.method == Method::sh && p.atoms > static_cast<std::uint32_t>((kShMaxBand + 1) * (kShMaxBand + 1)))
+    return fmt::format("SH basis functions {} exceed {} (bands 0..{})", p.atoms, (kShMaxBand + 1) * (kShMaxBand + 1),
+                       kShMaxBand);
   const std::size_t n = p.n();
   const std::size_t clusters = p.clusters();
   if (clusters == 0) return "no clusters";

@@ -36,13 +36,15 @@ void sh_eval(glm::vec3 w, std::span<double> out) {
   const double x = w.x, y = w.y, z = std::clamp(static_cast<double>(w.z), -1.0, 1.0);
   const double st = std::sqrt(std::max(0.0, 1.0 - z * z));
   const double phi = std::atan2(y, x);
-  // Associated Legendre P_l^m(z) by the standard stable recurrences, column by column in m.
+  // Associated Legendre P_l^m(z) by the standard stable recurrences, column by column in m,
+  // up to the highest band the output needs (the decoders call this per sample).
+  const int bands = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count)))) - 1;
   std::array<std::array<double, kShMaxBand + 1>, kShMaxBand + 1> P{};
   P[0][0] = 1.0;
-  for (int m = 0; m <= kShMaxBand; ++m) {
+  for (int m = 0; m <= bands; ++m) {
     if (m > 0) P[m][m] = P[m - 1][m - 1] * (2.0 * m - 1.0) * st;
-    if (m + 1 <= kShMaxBand) P[m + 1][m] = z * (2.0 * m + 1.0) * P[m][m];
-    for (int l = m + 2; l <= kShMaxBand; ++l)
+    if (m + 1 <= bands) P[m + 1][m] = z * (2.0 * m + 1.0) * P[m][m];
+    for (int l = m + 2; l <= bands; ++l)
       P[l][m] = ((2.0 * l - 1.0) * z * P[l - 1][m] - (l + m - 1.0) * P[l - 2][m]) / (l - m);
   }
   for (std::size_t j = 0; j < count; ++j) {

@@ -108,6 +108,24 @@ TEST(EncodedPlane, ValidateRejectsEachKindOfDamage) {
   EXPECT_NE(message.find("HRDF 1"), std::string::npos) << message;
 }
 
+TEST(EncodedPlane, ValidateCapsShBasisFunctions) {
+  // The SH decoder evaluates at most (kShMaxBand+1)^2 functions: a hostile atom count must not
+  // let a coefficient index past that.
+  EncodedPlane p;
+  p.method = Method::sh;
+  p.m1 = 4;
+  p.m2 = 4;
+  p.atoms = 1000;
+  p.cluster_of = {0};
+  p.dictionary_offset = {0, 0};
+  p.coefficients = {{500, 1.0f}};
+  p.coefficient_offset = {0, 1};
+  EXPECT_NE(validate(p).find("SH basis functions"), std::string::npos) << validate(p);
+  p.atoms = 256;
+  p.coefficients = {{255, 1.0f}};
+  EXPECT_EQ(validate(p), "");
+}
+
 TEST(EncodedPlane, DictionarySizes) {
   EXPECT_EQ(dictionary_size(Method::ceob, 32, 16, 16), 16u * (32 * 32 + 16 * 16));
   EXPECT_EQ(dictionary_size(Method::cpca, 32, 16, 8), 512u * 9);

@@ -15,9 +15,10 @@
 //   CEOB  (r << 16) | c, the position of the non-zero in S (Eq. 4's S(t,1), S(t,2)); packed
 //         so that decoding needs a shift and a mask, not a division (m1, m2 <= 4096);
 //   CPCA  component j; K-SVD atom id; SH basis function l(l+1)+m.
-// Coefficients of an HRDF are stored in the order that makes a prefix the best truncation:
-// descending magnitude (CEOB, K-SVD), component order (CPCA), band order (SH). LOD levels
-// are prefixes (docs/codecs.md).
+// Coefficients of an HRDF are stored in LOD order: descending magnitude (CEOB, K-SVD; with
+// orthogonal exemplars a CEOB prefix is the best truncation), component order (CPCA, also
+// the best truncation), band order (SH: a prefix is band-limited but, the hemisphere fit
+// being least squares over a non-orthogonal basis, not the best fit; docs/codecs.md).
 #pragma once
 
 #include <cstddef>
