@@ -1,6 +1,7 @@
 include(GoogleTest)
 
-# One test executable per library, labelled for CTest (ctest -L unit).
+# One test executable per library, labelled for CTest (ctest -L unit, -L cli) and prefixed with
+# the library (ctest -R "^cooker\.").
 add_executable(slf_runtime_tests
   runtime/concentric_map_test.cpp
   runtime/tangent_frame_test.cpp
@@ -11,7 +12,7 @@ add_executable(slf_runtime_tests
 target_link_libraries(slf_runtime_tests PRIVATE slf::runtime GTest::gtest_main)
 slf_target_defaults(slf_runtime_tests)
 target_compile_options(slf_runtime_tests PRIVATE -Wno-conversion)
-gtest_discover_tests(slf_runtime_tests PROPERTIES LABELS "unit;runtime" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(slf_runtime_tests TEST_PREFIX "runtime." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(slf_cooker_tests
   cooker/random_test.cpp
@@ -30,10 +31,10 @@ add_executable(slf_cooker_tests
 target_link_libraries(slf_cooker_tests PRIVATE slf::cooker TBB::tbb GTest::gtest_main)
 slf_target_defaults(slf_cooker_tests)
 target_compile_options(slf_cooker_tests PRIVATE -Wno-conversion -Wno-shadow)
-gtest_discover_tests(slf_cooker_tests PROPERTIES LABELS "unit;cooker" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(slf_cooker_tests TEST_PREFIX "cooker." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The CLI end to end, on a reduced sweep (the full Figure 4 sweep is scripts/run's job).
 add_test(NAME slf_eval_cli COMMAND ${CMAKE_COMMAND}
   -DSLF_EVAL=$<TARGET_FILE:slf-eval> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_eval_cli
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cooker/slf_eval_cli_test.cmake)
-set_tests_properties(slf_eval_cli PROPERTIES LABELS "cli;cooker")
+set_tests_properties(slf_eval_cli PROPERTIES LABELS cli)

@@ -1,5 +1,6 @@
 #include "slf/tangent_frame.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
