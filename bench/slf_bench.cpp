@@ -178,5 +178,22 @@ int main(int argc, char** argv) {
                r.samples_per_second / cpca.samples_per_second);
   }
   fmt::print("\nRatios: time ratios > 1 are slower than CPCA; decode/s ratios > 1 are faster.\n");
+
+  // Equal quality: the fewest CPCA components that reach CEOB's PSNR (CPCA's error shrinks
+  // monotonically with k, so bisect), and the decode speed of both there.
+  const Result& ceob_result = results.front();
+  std::uint32_t lo = 1, hi = static_cast<std::uint32_t>(y.hrdf_size());
+  while (lo < hi) {
+    const std::uint32_t mid = (lo + hi) / 2;
+    const CodecParams p = params_for(Method::cpca, mid, exemplars, atoms, slf.peak);
+    const double psnr = compare_encoded(y, encode_plane(y, ids, codec_for(Method::cpca), p), slf.peak).psnr_eq5;
+    if (psnr >= ceob_result.psnr_eq5) hi = mid; else lo = mid + 1;
+  }
+  const Result matched =
+      measure(y, ids, {Method::cpca, params_for(Method::cpca, lo, exemplars, atoms, slf.peak), lo}, slf.peak, samples);
+  fmt::print("\nAt equal quality (PSNR Eq.5 >= {:.2f} dB): CEOB t = {} decodes {:.3g} samples/s in {} bytes; CPCA needs "
+             "k = {} ({:.2f} dB, {} bytes) and decodes {:.3g} samples/s: CEOB/CPCA = {:.2f}x\n",
+             ceob_result.psnr_eq5, ceob_t, ceob_result.samples_per_second, ceob_result.bytes, lo, matched.psnr_eq5,
+             matched.bytes, matched.samples_per_second, ceob_result.samples_per_second / matched.samples_per_second);
   return 0;
 }

@@ -35,7 +35,6 @@ void sh_eval(glm::vec3 w, std::span<double> out) {
   const auto& K = normalization().k;
   const double x = w.x, y = w.y, z = std::clamp(static_cast<double>(w.z), -1.0, 1.0);
   const double st = std::sqrt(std::max(0.0, 1.0 - z * z));
-  const double phi = std::atan2(y, x);
   // Associated Legendre P_l^m(z) by the standard stable recurrences, column by column in m,
   // up to the highest band the output needs (the decoders call this per sample).
   const int bands = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count)))) - 1;
@@ -47,15 +46,27 @@ void sh_eval(glm::vec3 w, std::span<double> out) {
     for (int l = m + 2; l <= bands; ++l)
       P[l][m] = ((2.0 * l - 1.0) * z * P[l - 1][m] - (l + m - 1.0) * P[l - 2][m]) / (l - m);
   }
-  for (std::size_t j = 0; j < count; ++j) {
-    const int l = static_cast<int>(std::sqrt(static_cast<double>(j)));
-    const int m = static_cast<int>(j) - l * (l + 1);
-    if (m == 0) {
-      out[j] = K[l][0] * P[l][0];
-    } else if (m > 0) {
-      out[j] = std::numbers::sqrt2 * K[l][m] * std::cos(m * phi) * P[l][m];
-    } else {
-      out[j] = std::numbers::sqrt2 * K[l][-m] * std::sin(-m * phi) * P[l][-m];
+  // cos(m phi), sin(m phi) by the angle-addition recurrence: one atan2-free pass instead of
+  // a sine or cosine per basis function.
+  std::array<double, kShMaxBand + 1> cm{}, sm{};
+  const double rho = std::sqrt(x * x + y * y);
+  const double c1 = rho > 0.0 ? x / rho : 1.0, s1 = rho > 0.0 ? y / rho : 0.0;
+  cm[0] = 1.0;
+  sm[0] = 0.0;
+  for (int m = 1; m <= bands; ++m) {
+    cm[m] = cm[m - 1] * c1 - sm[m - 1] * s1;
+    sm[m] = sm[m - 1] * c1 + cm[m - 1] * s1;
+  }
+  std::size_t j = 0;
+  for (int l = 0; l <= bands && j < count; ++l) {
+    for (int m = -l; m <= l && j < count; ++m, ++j) {
+      if (m == 0) {
+        out[j] = K[l][0] * P[l][0];
+      } else if (m > 0) {
+        out[j] = std::numbers::sqrt2 * K[l][m] * cm[m] * P[l][m];
+      } else {
+        out[j] = std::numbers::sqrt2 * K[l][-m] * sm[-m] * P[l][-m];
+      }
     }
   }
 }
