@@ -4,7 +4,6 @@ project(slfkit VERSION 0.1.0 LANGUAGES CXX)
 # Options are per feature; compile flags are set per target (cmake/slf_target.cmake).
 option(SLF_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SLF_BUILD_BENCH "Build the benchmarks" ON)
-option(SLF_BUILD_GL "Build the OpenGL parts (runtime GL resources, editor)" OFF)
 option(SLF_WERROR "Treat warnings as errors" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

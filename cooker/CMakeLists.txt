@@ -22,6 +22,9 @@ slf_target_defaults(slf_cooker)
 # Eigen's headers trip -Wconversion/-Wshadow; they are a dependency, not our code.
 target_compile_options(slf_cooker PRIVATE -Wno-conversion -Wno-shadow)
 
+add_subdirectory(src/import)
+add_subdirectory(src/format)
+
 add_executable(slf-eval tools/slf_eval.cpp)
 target_link_libraries(slf-eval PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
 slf_target_defaults(slf-eval)

@@ -17,3 +17,6 @@ add_library(slf::runtime ALIAS slf_runtime)
 target_include_directories(slf_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slf_runtime PUBLIC glm::glm PRIVATE fmt::fmt)
 slf_target_defaults(slf_runtime)
+
+add_subdirectory(src/format)
+add_subdirectory(tools)

@@ -12,6 +12,7 @@ add_executable(slf_runtime_tests
 target_link_libraries(slf_runtime_tests PRIVATE slf::runtime GTest::gtest_main)
 slf_target_defaults(slf_runtime_tests)
 target_compile_options(slf_runtime_tests PRIVATE -Wno-conversion)
+add_subdirectory(runtime/format)
 gtest_discover_tests(slf_runtime_tests TEST_PREFIX "runtime." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(slf_cooker_tests
@@ -31,6 +32,7 @@ add_executable(slf_cooker_tests
 target_link_libraries(slf_cooker_tests PRIVATE slf::cooker TBB::tbb GTest::gtest_main)
 slf_target_defaults(slf_cooker_tests)
 target_compile_options(slf_cooker_tests PRIVATE -Wno-conversion -Wno-shadow)
+add_subdirectory(cooker/import)
 gtest_discover_tests(slf_cooker_tests TEST_PREFIX "cooker." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The CLI end to end, on a reduced sweep (the full Figure 4 sweep is scripts/run's job).
@@ -38,3 +40,5 @@ add_test(NAME slf_eval_cli COMMAND ${CMAKE_COMMAND}
   -DSLF_EVAL=$<TARGET_FILE:slf-eval> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_eval_cli
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cooker/slf_eval_cli_test.cmake)
 set_tests_properties(slf_eval_cli PROPERTIES LABELS cli)
+
+add_subdirectory(fuzz)
