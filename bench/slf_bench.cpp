@@ -14,6 +14,7 @@
 
 #include "slf/cook/codec_registry.h"
 #include "slf/cook/encode_plane.h"
+#include "slf/cook/evaluation.h"
 #include "slf/cook/kmeans.h"
 #include "slf/cook/metrics.h"
 #include "slf/cook/random.h"
@@ -43,15 +44,35 @@ struct Result {
   double samples_per_second = 0.0;
 };
 
+// The sweep's mapping from a coefficient count to each method's parameters.
 CodecParams params_for(Method m, std::uint32_t c, std::uint32_t k_ceob, std::uint32_t atoms, double peak) {
-  CodecParams p{.peak = peak};
-  switch (m) {
-  case Method::ceob: p.k = k_ceob; p.t = c; break;
-  case Method::cpca: p.k = c; break;
-  case Method::ksvd: p.k = atoms; p.t = std::min(c, atoms); break;
-  case Method::sh: p.t = c; break;
-  }
-  return p;
+  SweepConfig config;
+  config.exemplars = k_ceob;
+  config.atoms = atoms;
+  return sweep_params(m, c, config, peak);
+}
+
+// Bytes of an encoding with `per` coefficients for every HRDF: byte costs depend on counts,
+// not values, so a zero-filled plane of the right shape stands in for a real encoding.
+std::size_t estimated_bytes(Method m, const CodecParams& p, const HrdfPlane& y, const std::vector<std::uint32_t>& ids,
+                            std::size_t clusters) {
+  const Codec& codec = codec_for(m);
+  EncodedPlane shape;
+  shape.method = m;
+  shape.m1 = y.m1;
+  shape.m2 = y.m2;
+  shape.atoms = codec.atoms(p);
+  shape.cluster_of = codec.uses_clusters() ? ids : std::vector<std::uint32_t>(y.n, 0);
+  const std::size_t nclusters = codec.uses_clusters() ? clusters : 1;
+  const std::size_t dict = dictionary_size(m, y.m1, y.m2, shape.atoms);
+  shape.dictionary.assign(nclusters * dict, 0.0f);
+  shape.dictionary_offset.resize(nclusters + 1);
+  for (std::size_t c = 0; c <= nclusters; ++c) shape.dictionary_offset[c] = c * dict;
+  const std::uint32_t per = m == Method::cpca ? p.k : p.t;
+  shape.coefficients.assign(y.n * per, Coefficient{});
+  shape.coefficient_offset.resize(y.n + 1);
+  for (std::size_t i = 0; i <= y.n; ++i) shape.coefficient_offset[i] = i * per;
+  return codec.byte_cost(shape);
 }
 
 Result measure(const HrdfPlane& plane, const std::vector<std::uint32_t>& ids, const Setting& s, double peak,
@@ -130,35 +151,30 @@ int main(int argc, char** argv) {
   // CEOB sets the byte budget; every other method takes the coefficient count whose bytes
   // come closest (K-SVD's 64-atom dictionaries alone may exceed it: then its smallest t).
   const Setting ceob{Method::ceob, params_for(Method::ceob, ceob_t, exemplars, atoms, slf.peak), ceob_t};
-  const std::size_t budget =
-      codec_for(Method::ceob).byte_cost(encode_plane(y, ids, codec_for(Method::ceob), ceob.params));
+  // The whole plane as the cooker runs it: all clusters in parallel on every core.
+  const auto whole0 = Clock::now();
+  const EncodedPlane ceob_plane = encode_plane(y, ids, codec_for(Method::ceob), ceob.params);
+  const double whole = seconds_since(whole0);
+  fmt::print("CEOB train + encode of the whole plane (encode_plane, {} clusters, all cores): {:.2f} s\n", clusters, whole);
+  const std::size_t budget = codec_for(Method::ceob).byte_cost(ceob_plane);
   std::vector<Setting> settings{ceob};
+  // K-SVD may also shrink its dictionary (4..atoms atoms) to fit the budget.
   for (Method m : {Method::cpca, Method::sh, Method::ksvd}) {
-    const Codec& codec = codec_for(m);
     Setting best{m, {}, 0};
     std::size_t best_gap = std::numeric_limits<std::size_t>::max();
-    for (std::uint32_t c = 1; c <= (m == Method::ksvd ? std::min<std::uint32_t>(atoms, 64) : 128u); ++c) {
-      // Bytes depend on counts only, not values: estimate on a cheap plane of the same shape.
-      const CodecParams p = params_for(m, c, exemplars, atoms, slf.peak);
-      EncodedPlane shape;
-      shape.method = m;
-      shape.m1 = y.m1;
-      shape.m2 = y.m2;
-      shape.atoms = codec.atoms(p);
-      shape.cluster_of = codec.uses_clusters() ? ids : std::vector<std::uint32_t>(y.n, 0);
-      const std::size_t nclusters = codec.uses_clusters() ? clusters : 1;
-      shape.dictionary.assign(nclusters * dictionary_size(m, y.m1, y.m2, shape.atoms), 0.0f);
-      shape.dictionary_offset.resize(nclusters + 1);
-      for (std::size_t c2 = 0; c2 <= nclusters; ++c2) shape.dictionary_offset[c2] = c2 * dictionary_size(m, y.m1, y.m2, shape.atoms);
-      const std::uint32_t per = m == Method::cpca ? p.k : p.t;
-      shape.coefficients.assign(y.n * per, Coefficient{});
-      shape.coefficient_offset.resize(y.n + 1);
-      for (std::size_t i = 0; i <= y.n; ++i) shape.coefficient_offset[i] = i * per;
-      const std::size_t bytes = codec.byte_cost(shape);
-      const std::size_t gap = bytes > budget ? bytes - budget : budget - bytes;
-      if (gap < best_gap) {
-        best_gap = gap;
-        best = {m, p, c};
+    std::vector<std::uint32_t> atom_choices{atoms};
+    if (m == Method::ksvd)
+      for (std::uint32_t a = 4; a < atoms; a *= 2) atom_choices.push_back(a);
+    for (std::uint32_t a : atom_choices) {
+      const std::uint32_t max_c = m == Method::ksvd ? a : (m == Method::sh ? 256u : 128u);
+      for (std::uint32_t c = 1; c <= max_c; ++c) {
+        const CodecParams p = params_for(m, c, exemplars, a, slf.peak);
+        const std::size_t bytes = estimated_bytes(m, p, y, ids, clusters);
+        const std::size_t gap = bytes > budget ? bytes - budget : budget - bytes;
+        if (gap < best_gap) {
+          best_gap = gap;
+          best = {m, p, c};
+        }
       }
     }
     settings.push_back(best);
@@ -168,11 +184,11 @@ int main(int argc, char** argv) {
   for (const Setting& s : settings) results.push_back(measure(y, ids, s, slf.peak, samples));
   const Result& cpca = *std::find_if(results.begin(), results.end(), [](const Result& r) { return r.setting.method == Method::cpca; });
 
-  fmt::print("\n{:<6} {:>6} {:>10} {:>9} {:>14} {:>8} {:>14} {:>8} {:>14} {:>8}\n", "method", "coeffs", "bytes",
+  fmt::print("\n{:<6} {:>4} {:>6} {:>10} {:>9} {:>14} {:>8} {:>14} {:>8} {:>14} {:>8}\n", "method", "k", "coeffs", "bytes",
              "PSNR Eq.5", "train/cluster", "vs CPCA", "encode/HRDF", "vs CPCA", "decode/s", "vs CPCA");
   for (const Result& r : results) {
-    fmt::print("{:<6} {:>6} {:>10} {:>9.2f} {:>12.3f} s {:>7.2f}x {:>11.1f} us {:>7.2f}x {:>12.3g} {:>7.2f}x\n",
-               method_name(r.setting.method), r.setting.coefficients, r.bytes, r.psnr_eq5, r.train_per_cluster,
+    fmt::print("{:<6} {:>4} {:>6} {:>10} {:>9.2f} {:>12.3f} s {:>7.2f}x {:>11.1f} us {:>7.2f}x {:>12.3g} {:>7.2f}x\n",
+               method_name(r.setting.method), r.setting.method == Method::sh ? 0u : r.setting.params.k, r.setting.coefficients, r.bytes, r.psnr_eq5, r.train_per_cluster,
                r.train_per_cluster / std::max(cpca.train_per_cluster, 1e-12), r.encode_per_hrdf * 1e6,
                r.encode_per_hrdf / std::max(cpca.encode_per_hrdf, 1e-12), r.samples_per_second,
                r.samples_per_second / cpca.samples_per_second);

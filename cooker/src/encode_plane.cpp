@@ -31,8 +31,10 @@ void round_values_to_fp16(std::vector<float>& values, const char* what, std::siz
 } // namespace
 
 EncodedPlane encode_plane(const HrdfPlane& plane, std::span<const std::uint32_t> cluster_of, const Codec& codec,
-                          const CodecParams& params, const EncodeOptions& options) {
-  codec.check(params, plane.m1, plane.m2);
+                          const CodecParams& requested, const EncodeOptions& options) {
+  codec.check(requested, plane.m1, plane.m2);
+  CodecParams params = requested;
+  params.storage_fp16 = options.round_to_fp16;
   const std::size_t n = plane.n;
   if (n == 0) throw std::invalid_argument("encode: the plane holds no HRDFs");
   if (plane.values.size() != n * plane.hrdf_size())
@@ -100,7 +102,13 @@ EncodedPlane encode_plane(const HrdfPlane& plane, std::span<const std::uint32_t>
 }
 
 void round_to_fp16(EncodedPlane& plane) {
-  round_values_to_fp16(plane.dictionary, "dictionary", 0);
+  for (std::size_t c = 0; c < plane.clusters(); ++c) {
+    const auto begin = static_cast<std::ptrdiff_t>(plane.dictionary_offset[c]);
+    const auto end = static_cast<std::ptrdiff_t>(plane.dictionary_offset[c + 1]);
+    std::vector<float> values(plane.dictionary.begin() + begin, plane.dictionary.begin() + end);
+    round_values_to_fp16(values, "dictionary", c);
+    std::copy(values.begin(), values.end(), plane.dictionary.begin() + begin);
+  }
   for (std::size_t j = 0; j < plane.coefficients.size(); ++j) {
     const float v = plane.coefficients[j].value;
     plane.coefficients[j].value = to_fp16(v);

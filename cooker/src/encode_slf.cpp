@@ -32,6 +32,8 @@ EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params) {
       out.planes[p] = encode_plane(source, ids, codec, pp.codec, params.options);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string(kPlaneNames[p]) + " plane: " + e.what());
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string(kPlaneNames[p]) + " plane: " + e.what());
     }
     if (pp.subsample_2x) out.planes[p].subsample = 2;
     out.bytes[p] = codec.byte_cost(out.planes[p]);

@@ -17,7 +17,7 @@ namespace slf::cook {
 CodecParams sweep_params(Method method, std::uint32_t coefficients, const SweepConfig& config, double peak) {
   CodecParams p;
   p.peak = peak;
-  p.epsilon = 0.0;
+  p.epsilon = method == Method::ceob ? config.epsilon : 0.0;
   p.train_fraction = config.train_fraction;
   p.ksvd_iterations = config.ksvd_iterations;
   switch (method) {
@@ -66,6 +66,7 @@ std::vector<SweepRow> run_sweep(const HrdfPlane& plane, double peak, const std::
       row.method = m;
       row.coefficients = c;
       row.metrics = compare_encoded(plane, e, peak);
+      row.mean_coefficients = static_cast<double>(e.coefficients.size()) / static_cast<double>(e.n());
       row.bytes = codec.byte_cost(e);
       rows.push_back(row);
       if (progress && !progress(row, rows.size(), total)) throw Cancelled();
@@ -108,11 +109,11 @@ std::string format_sweep_table(const std::vector<SweepRow>& rows) {
   for (const SweepRow& r : rows) {
     if (r.dataset != current) {
       current = r.dataset;
-      out += fmt::format("\n{}\n{:<6} {:>6} {:>10} {:>9} {:>11} {:>8}\n", current, "method", "coeffs", "PSNR Eq.5",
-                         "PSNR", "bytes", "seconds");
+      out += fmt::format("\n{}\n{:<6} {:>6} {:>7} {:>10} {:>9} {:>11} {:>8}\n", current, "method", "coeffs", "stored",
+                         "PSNR Eq.5", "PSNR", "bytes", "seconds");
     }
-    out += fmt::format("{:<6} {:>6} {:>10.2f} {:>9.2f} {:>11} {:>8.2f}\n", method_name(r.method), r.coefficients,
-                       r.metrics.psnr_eq5, r.metrics.psnr, r.bytes, r.seconds);
+    out += fmt::format("{:<6} {:>6} {:>7.2f} {:>10.2f} {:>9.2f} {:>11} {:>8.2f}\n", method_name(r.method), r.coefficients,
+                       r.mean_coefficients, r.metrics.psnr_eq5, r.metrics.psnr, r.bytes, r.seconds);
   }
   return out;
 }

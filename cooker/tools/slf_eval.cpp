@@ -102,6 +102,11 @@ int main(int argc, char** argv) {
   app.add_option("--clusters", config.clusters, "tau: clusters (K-Means++, L1)")->check(CLI::Range(1, 65535));
   app.add_option("--exemplars", config.exemplars, "k: CEOB exemplar pairs per cluster")->check(CLI::Range(1, 65535));
   app.add_option("--atoms", config.atoms, "K-SVD atoms per cluster")->check(CLI::Range(1, 65535));
+  app.add_option("--error", config.epsilon,
+                 "CEOB epsilon: per-HRDF RMSE <= epsilon * peak with fewer than t coefficients where possible")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--train-fraction", config.train_fraction, "CEOB: fraction of each cluster to train on")
+      ->check(CLI::Range(0.01, 1.0));
   app.add_option("--coefficients", config.coefficients, "Coefficient counts to sweep")->delimiter(',')->check(CLI::Range(1, 4096));
   app.add_option("--methods", methods, "Methods to compare")->delimiter(',');
   app.add_option("--roughness", roughness, "fig4: GGX roughness values")->delimiter(',')->check(CLI::Range(1e-4, 1.0));

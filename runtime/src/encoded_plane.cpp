@@ -62,8 +62,11 @@ std::string validate(const EncodedPlane& p) {
   if (p.coefficient_offset.size() != n + 1 || p.coefficient_offset.front() != 0 ||
       p.coefficient_offset.back() != p.coefficients.size())
     return "coefficient offsets do not span the coefficients";
-  for (std::size_t i = 0; i < n; ++i) {
+  // Every offset is checked before any coefficient is read: a later decreasing offset must
+  // not let an earlier HRDF's range run past the array.
+  for (std::size_t i = 0; i < n; ++i)
     if (p.coefficient_offset[i + 1] < p.coefficient_offset[i]) return fmt::format("HRDF {}: offsets decrease", i);
+  for (std::size_t i = 0; i < n; ++i) {
     for (std::uint64_t j = p.coefficient_offset[i]; j < p.coefficient_offset[i + 1]; ++j) {
       const Coefficient& c = p.coefficients[j];
       if (p.method == Method::ceob) {

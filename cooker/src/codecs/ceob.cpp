@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
+#include <glm/gtc/packing.hpp>
 
 #include "slf/cook/kmeans.h"
 #include "slf/cook/random.h"
@@ -227,7 +228,9 @@ public:
   Method method() const override { return Method::ceob; }
 
   void check(const CodecParams& p, int m1, int m2) const override {
-    if (m1 <= 0 || m2 <= 0) throw std::invalid_argument(fmt::format("CEOB: angular resolution {}x{} is empty", m1, m2));
+    // Positions pack as (row << 16) | col, and validate() caps resolutions at 4096.
+    if (m1 <= 0 || m2 <= 0 || m1 > 4096 || m2 > 4096)
+      throw std::invalid_argument(fmt::format("CEOB: angular resolution {}x{} is out of range [1, 4096]", m1, m2));
     const auto m = static_cast<std::uint32_t>(m1 * m2);
     if (p.k == 0 || p.k > 65535)
       throw std::invalid_argument(fmt::format("CEOB: k = {} exemplar pairs is out of range [1, 65535]", p.k));
@@ -254,12 +257,16 @@ public:
                   int m2) const override {
     const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
     const std::size_t pair = static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2;
+    if (hrdf.size() != m || dictionary.size() != pair * p.k)
+      throw std::invalid_argument(fmt::format("CEOB: encode got {} values and a {}-float dictionary, expected {} and {}",
+                                              hrdf.size(), dictionary.size(), m, pair * p.k));
     const Eigen::Map<const RowMatrixF> h(hrdf.data(), m1, m2);
     const double total = h.cast<double>().squaredNorm();
     // Error budget: RMSE over the m values <= epsilon * peak, i.e. SSE <= m (epsilon peak)^2.
     const double budget = static_cast<double>(m) * p.epsilon * p.epsilon * p.peak * p.peak;
 
     HrdfCode best;
+    SparseS best_all;
     std::size_t best_count = std::numeric_limits<std::size_t>::max();
     double best_error = std::numeric_limits<double>::infinity();
     for (std::uint32_t a = 0; a < p.k; ++a) {
@@ -284,13 +291,44 @@ public:
         best_count = count;
         best_error = error;
         best.exemplar = static_cast<std::uint16_t>(a);
-        best.coefficients.resize(count);
-        for (std::size_t j = 0; j < count; ++j)
-          best.coefficients[j] = {ceob_index(static_cast<std::uint32_t>(all.row[j]), static_cast<std::uint32_t>(all.col[j])), static_cast<float>(all.value[j])};
+        best_all = all;
       }
     }
+    if (budget > 0.0 && best_count > 0) best_count = verify_budget(dictionary, hrdf, p, m1, m2, best, best_all, best_count, budget);
+    best.coefficients.resize(best_count);
+    for (std::size_t j = 0; j < best_count; ++j)
+      best.coefficients[j] = {ceob_index(static_cast<std::uint32_t>(best_all.row[j]), static_cast<std::uint32_t>(best_all.col[j])),
+                              stored_value(best_all.value[j], p)};
     return best;
   }
+
+private:
+  static float stored_value(double v, const CodecParams& p) {
+    const auto f = static_cast<float>(v);
+    return p.storage_fp16 ? glm::unpackHalf1x16(glm::packHalf1x16(f)) : f;
+  }
+
+  // Parseval is exact only for an exactly orthogonal pair and unrounded coefficients; the
+  // stored pair and values are fp16. Measure the real error of the chosen prefix with the
+  // values as they will be stored, and lengthen it (up to t) until epsilon holds, so the
+  // threshold is a guarantee at storage precision.
+  static std::size_t verify_budget(std::span<const float> dictionary, std::span<const float> hrdf, const CodecParams& p,
+                                   int m1, int m2, const HrdfCode& best, const SparseS& all, std::size_t count,
+                                   double budget) {
+    const std::size_t pair = static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2;
+    const float* base = dictionary.data() + pair * best.exemplar;
+    const Eigen::Map<const RowMatrixF> u(base, m1, m1);
+    const Eigen::Map<const RowMatrixF> v(base + static_cast<std::size_t>(m1) * m1, m2, m2);
+    Matrix residual = Eigen::Map<const RowMatrixF>(hrdf.data(), m1, m2).cast<double>();
+    const auto subtract = [&](std::size_t j) {
+      residual.noalias() -= static_cast<double>(stored_value(all.value[j], p)) * u.col(all.row[j]).cast<double>() *
+                            v.col(all.col[j]).cast<double>().transpose();
+    };
+    for (std::size_t j = 0; j < count; ++j) subtract(j);
+    while (residual.squaredNorm() > budget && count < all.value.size() && all.value[count] != 0.0) subtract(count++);
+    return count;
+  }
+
 
   std::size_t byte_cost(const EncodedPlane& plane) const override {
     std::uint32_t max_count = 0;
@@ -380,7 +418,10 @@ std::vector<float> train_ceob(const HrdfSet& cluster, const CodecParams& p, std:
       previous = current;
       if (change < kSweepTolerance) break;
     }
-    if (tr.binariness() < p.membership_tolerance) break;
+    if (tr.binariness() < p.membership_tolerance) {
+      out.converged = true;
+      break;
+    }
     tr.beta *= kBetaGrowth;
   }
   out.binariness = tr.binariness();

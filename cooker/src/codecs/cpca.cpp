@@ -52,6 +52,9 @@ public:
   HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf, const CodecParams& p, int m1,
                   int m2) const override {
     const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
+    if (hrdf.size() != m || dictionary.size() != m * (p.k + 1))
+      throw std::invalid_argument(fmt::format("CPCA: encode got {} values and a {}-float dictionary, expected {} and {}",
+                                              hrdf.size(), dictionary.size(), m, m * (p.k + 1)));
     HrdfCode code;
     code.coefficients.resize(p.k);
     std::vector<double> acc(p.k, 0.0);

@@ -26,7 +26,7 @@ glm::vec2 disk_to_square(glm::vec2 d);
 // Unit square -> upper hemisphere (z >= 0), equal-area.
 glm::vec3 square_to_hemisphere(glm::vec2 u);
 // Upper hemisphere -> unit square; inverse of square_to_hemisphere. Directions with z < 0
-// are mirrored to z = 0 (the horizon), so the result is always a valid square point.
+// are reflected to (x, y, |z|), so the result is always a valid square point.
 glm::vec2 hemisphere_to_square(glm::vec3 w);
 
 // Centre direction of cell (xi1, xi2) of an m1 x m2 grid. Requires 0 <= xi < m.

@@ -5,7 +5,10 @@
 // Frame: n = normalize(normal); t = normalize(tangent - n * dot(n, tangent)) (Gram-Schmidt);
 // b = cross(n, t) * sign, with sign the glTF tangent's w (handedness). Where no tangent is
 // given, or it is parallel to n, the frame comes from the normal alone (Duff et al. 2017,
-// "Building an Orthonormal Basis, Revisited"), which is continuous except at n.z = -1.
+// "Building an Orthonormal Basis, Revisited"). That frame is continuous within each of the
+// half-spaces n.z >= 0 and n.z < 0 but turns by 180 degrees across n.z = 0, so HRDFs of
+// neighbouring points on either side of that seam are stored in rotated frames: meshes should
+// carry tangents (from the file or generated from UVs) wherever HRDFs are interpolated.
 #pragma once
 
 #include <glm/vec3.hpp>

@@ -56,6 +56,7 @@ TEST(Ceob, TrainingEndsWithBinaryMemberships) {
   CeobTrace trace;
   train_ceob(as_set(p), small_params(), 4, &trace);
   EXPECT_LT(trace.binariness, small_params().membership_tolerance);
+  EXPECT_TRUE(trace.converged);
   EXPECT_EQ(trace.training_size, 16u); // 50% of 32
 }
 
@@ -87,14 +88,19 @@ TEST(Ceob, CoefficientsComeInDescendingMagnitude) {
   }
 }
 
-TEST(Ceob, EpsilonIsRespectedForEveryHrdf) {
+// epsilon is a guarantee at float and at fp16 storage precision (where the rounded exemplars
+// are no longer exactly orthogonal and Parseval alone would under-count the error).
+class CeobEpsilon : public ::testing::TestWithParam<bool> {};
+
+TEST_P(CeobEpsilon, IsRespectedForEveryHrdf) {
+  const bool fp16 = GetParam();
   const HrdfPlane p = lobe_plane(40, kM1, kM2, 6);
   const std::vector<std::uint32_t> zeros(p.n, 0);
-  for (double epsilon : {0.002, 0.01, 0.05}) {
+  for (double epsilon : {0.0005, 0.002, 0.01, 0.05}) {
     CodecParams params = small_params();
     params.epsilon = epsilon;
     params.t = kM1 * kM2; // no cap: every HRDF must reach the threshold
-    const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), params, {.round_to_fp16 = false});
+    const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), params, {.round_to_fp16 = fp16});
     std::vector<float> rec(p.hrdf_size());
     std::size_t total_coefficients = 0;
     for (std::size_t i = 0; i < p.n; ++i) {
@@ -111,7 +117,7 @@ TEST(Ceob, EpsilonIsRespectedForEveryHrdf) {
   // With a cap t, an HRDF either meets epsilon or uses exactly t coefficients.
   CodecParams capped = small_params();
   capped.epsilon = 0.002;
-  const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), capped, {.round_to_fp16 = false});
+  const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), capped, {.round_to_fp16 = fp16});
   std::vector<float> rec(p.hrdf_size());
   for (std::size_t i = 0; i < p.n; ++i) {
     decode_hrdf(e, i, rec);
@@ -121,6 +127,9 @@ TEST(Ceob, EpsilonIsRespectedForEveryHrdf) {
     EXPECT_TRUE(met || e.coefficient_count(i) == capped.t) << "HRDF " << i;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Precision, CeobEpsilon, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? std::string("fp16") : std::string("float"); });
 
 TEST(Ceob, PicksTheSparsestExemplar) {
   // An HRDF that is exactly 2-sparse in exemplar 1 of a hand-made dictionary (exemplar 0 is a

@@ -34,11 +34,14 @@ void expect_equals_svd_truncation(const HrdfPlane& p, std::uint32_t k) {
   const EncodedPlane e = encode_plane(p, one_cluster, cpca_codec(), {.k = k}, {.round_to_fp16 = false});
   const PlaneMetrics m = compare_encoded(p, e, 1.0);
   const double total = f.squaredNorm();
-  EXPECT_NEAR(m.sum_squared_error, tail, 1e-4 * total) << "n = " << p.n << ", k = " << k;
+  // Relative to the tail itself (plus float storage's floor), so a several-fold error in a
+  // small tail cannot hide under the data's total energy.
+  EXPECT_NEAR(m.sum_squared_error, tail, 1e-2 * tail + 1e-9 * total) << "n = " << p.n << ", k = " << k;
 
   const CpcaModel model = train_cpca(as_set(p), k, 1);
   for (std::uint32_t j = 0; j < std::min<std::uint32_t>(k, static_cast<std::uint32_t>(sigma.size())); ++j)
-    EXPECT_NEAR(model.eigenvalues[j], sigma[j] * sigma[j], 1e-4 * sigma[0] * sigma[0]) << "component " << j;
+    EXPECT_NEAR(model.eigenvalues[j], sigma[j] * sigma[j], 1e-6 * sigma[j] * sigma[j] + 1e-12 * sigma[0] * sigma[0])
+        << "component " << j;
 }
 
 TEST(Cpca, EqualsSvdTruncationWhenClusterIsSmallerThanHrdf) {

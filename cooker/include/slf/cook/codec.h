@@ -37,6 +37,9 @@ struct CodecParams {
   double membership_tolerance = 1e-3;
   // K-SVD: dictionary-update iterations.
   std::uint32_t ksvd_iterations = 10;
+  // Whether coefficients will be stored at fp16 (encode_plane sets it from
+  // EncodeOptions::round_to_fp16): CEOB then checks epsilon with the rounded values.
+  bool storage_fp16 = false;
 };
 
 // The HRDFs of one cluster, gathered contiguously (count x m1*m2, row-major).
@@ -71,7 +74,8 @@ public:
   // Learns one cluster's dictionary: dictionary_size(method(), m1, m2, atoms(params)) floats.
   // `cluster` holds at least one HRDF. Deterministic in `seed`.
   virtual std::vector<float> train(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed) const = 0;
-  // Encodes one HRDF against a dictionary from train(). Coefficients come out in LOD order.
+  // Encodes one HRDF (m1*m2 values) against a dictionary from train() with the same params.
+  // Coefficients come out in LOD order. Throws std::invalid_argument on mismatched sizes.
   virtual HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf,
                           const CodecParams& params, int m1, int m2) const = 0;
   // Bytes to store `plane` at its storage precision: fp16 values, indices packed to the

@@ -22,7 +22,7 @@ struct EncodeOptions {
 EncodedPlane encode_plane(const HrdfPlane& plane, std::span<const std::uint32_t> cluster_of, const Codec& codec,
                           const CodecParams& params, const EncodeOptions& options = {});
 
-// Rounds every dictionary value and coefficient to the nearest IEEE half (what the .slf
+// Rounds every dictionary value and coefficient to an IEEE half (GLM's packHalf1x16; what the .slf
 // asset stores), in place. Throws std::runtime_error, naming the value, if one is beyond
 // the fp16 range. (encode_plane rounds each dictionary before encoding against it.)
 void round_to_fp16(EncodedPlane& plane);

@@ -23,6 +23,7 @@ struct SweepConfig {
   std::uint32_t atoms = 64;     // K-SVD dictionary size (the paper: 64)
   std::uint32_t ksvd_iterations = 10;
   double train_fraction = 0.5;
+  double epsilon = 0.0; // CEOB's error threshold; 0 keeps exactly t coefficients
   std::uint64_t seed = 1;
   int threads = 0;
   bool fp16 = true; // measure at the storage precision
@@ -33,6 +34,7 @@ struct SweepRow {
   double roughness = -1.0; // < 0: not a synthetic dataset (blank in CSV)
   Method method = Method::ceob;
   std::uint32_t coefficients = 0;
+  double mean_coefficients = 0.0; // stored per HRDF (below `coefficients` where epsilon stops early)
   PlaneMetrics metrics;
   std::size_t bytes = 0;
   double seconds = 0.0; // train + encode

@@ -1,7 +1,8 @@
 // A small, fully specified random number generator (xoshiro256**, seeded by splitmix64).
 // std::mt19937 is portable but the standard distributions are not, and the cooker promises
-// byte-identical output for the same seed on every platform and thread count; so every
-// random number the cooker draws comes from here, with seeds derived per task.
+// byte-identical output for the same seed and build on any thread count; so every random
+// number the cooker draws comes from here, with seeds derived per task. (normal() uses libm's
+// log and cos, which may round differently on another platform.)
 #pragma once
 
 #include <cmath>

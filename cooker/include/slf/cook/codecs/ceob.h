@@ -37,6 +37,7 @@ struct CeobTrace {
   int levels = 0;          // beta values visited
   int sweeps = 0;          // sequential update sweeps in total
   double binariness = 0.0; // ||M - round(M)||^2 / n_train at the end
+  bool converged = false;  // binariness fell below membership_tolerance within the level cap
   std::size_t training_size = 0;
 };
 
