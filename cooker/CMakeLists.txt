@@ -23,6 +23,7 @@ slf_target_defaults(slf_cooker)
 target_compile_options(slf_cooker PRIVATE -Wno-conversion -Wno-shadow)
 
 add_subdirectory(src/import)
+add_subdirectory(src/bake)
 add_subdirectory(src/format)
 
 add_executable(slf-eval tools/slf_eval.cpp)

@@ -33,6 +33,7 @@ target_link_libraries(slf_cooker_tests PRIVATE slf::cooker TBB::tbb GTest::gtest
 slf_target_defaults(slf_cooker_tests)
 target_compile_options(slf_cooker_tests PRIVATE -Wno-conversion -Wno-shadow)
 add_subdirectory(cooker/import)
+add_subdirectory(cooker/bake)
 gtest_discover_tests(slf_cooker_tests TEST_PREFIX "cooker." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The CLI end to end, on a reduced sweep (the full Figure 4 sweep is scripts/run's job).
