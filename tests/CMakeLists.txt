@@ -12,7 +12,6 @@ add_executable(slf_runtime_tests
 target_link_libraries(slf_runtime_tests PRIVATE slf::runtime GTest::gtest_main)
 slf_target_defaults(slf_runtime_tests)
 target_compile_options(slf_runtime_tests PRIVATE -Wno-conversion)
-add_subdirectory(runtime/format)
 gtest_discover_tests(slf_runtime_tests TEST_PREFIX "runtime." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(slf_cooker_tests
@@ -33,6 +32,8 @@ target_link_libraries(slf_cooker_tests PRIVATE slf::cooker TBB::tbb GTest::gtest
 slf_target_defaults(slf_cooker_tests)
 target_compile_options(slf_cooker_tests PRIVATE -Wno-conversion -Wno-shadow)
 add_subdirectory(cooker/import)
+# After both test executables: the format tests add sources to each.
+add_subdirectory(runtime/format)
 add_subdirectory(cooker/bake)
 gtest_discover_tests(slf_cooker_tests TEST_PREFIX "cooker." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
