@@ -1,0 +1,97 @@
+// The bake's ray-tracing geometry: an Embree 3 scene built from an imported Scene, one
+// triangle geometry per primitive, and ray queries that return interpolated hit data.
+//
+// Ownership: an EmbreeScene owns its RTCDevice and RTCScene (released by the destructor) and
+// copies the triangle buffers into Embree; it keeps a reference to the Scene for
+// interpolating vertex attributes, so the Scene must outlive it and must not change.
+// Thread safety: the scene is committed in the constructor and read-only afterwards;
+// intersect() and occluded() may be called from any number of threads at once.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "slf/cook/scene.h"
+#include "slf/tangent_frame.h"
+
+namespace slf::cook {
+
+struct Ray {
+  glm::vec3 origin{0.0f};
+  glm::vec3 direction{0.0f, 0.0f, 1.0f}; // need not be unit; t is in units of its length
+  float tmin = 0.0f;
+  float tmax = std::numeric_limits<float>::infinity();
+};
+
+// A point on a primitive's triangle with its interpolated vertex data.
+struct SurfaceHit {
+  float t = 0.0f;            // ray parameter (0 for hits made by point())
+  int mesh = -1;             // Scene::meshes index
+  int primitive = -1;        // index into that mesh's primitives
+  std::uint32_t triangle = 0;
+  glm::vec2 barycentric{0.0f}; // Embree's (u, v): p = (1 - u - v) p0 + u p1 + v p2
+  glm::vec3 position{0.0f};
+  glm::vec3 geometric_normal{0.0f, 0.0f, 1.0f}; // unit, normalize(cross(p1 - p0, p2 - p0))
+  glm::vec3 normal{0.0f, 0.0f, 1.0f};           // unit interpolated shading normal
+  glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};    // interpolated glTF tangent when has_tangent
+  bool has_tangent = false;
+  std::array<glm::vec2, 2> uv{glm::vec2(0.0f), glm::vec2(0.0f)}; // TEXCOORD_0/1, 0 if absent
+  glm::vec4 color{1.0f};     // COLOR_0, 1 if absent
+  int material = 0;          // Scene::materials index
+
+  // The tangent frame of the interpolated normal (and tangent when present), tangent_frame.h.
+  TangentFrame frame() const;
+};
+
+// Offsets a ray origin at `hit` off the surface towards the side of `direction`, so that a
+// ray leaving the surface does not hit it again: by 1e-4 times the largest of 1 and the
+// position's largest absolute coordinate along the geometric normal (float hit points are
+// accurate to a few ulps of the coordinates; this is far above that and below any feature
+// size the sample scenes have).
+glm::vec3 offset_origin(const SurfaceHit& hit, glm::vec3 direction);
+// A ray from `hit` along `direction` (unit), with tmax = max_distance shortened by the same
+// epsilon so that a shadow ray stops short of the surface it aims at.
+Ray spawn_ray(const SurfaceHit& hit, glm::vec3 direction,
+              float max_distance = std::numeric_limits<float>::infinity());
+
+class EmbreeScene {
+public:
+  // Builds and commits the scene. Throws std::invalid_argument naming the primitive if a
+  // position is NaN or infinite or an index is out of range (the importer drops such
+  // triangles; Embree would silently skip them), and std::runtime_error with the Embree
+  // error code and what was being done if Embree reports an error.
+  explicit EmbreeScene(const Scene& scene);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // The nearest hit in (ray.tmin, ray.tmax), or nullopt.
+  std::optional<SurfaceHit> intersect(const Ray& ray) const;
+  // Whether anything is hit in (ray.tmin, ray.tmax).
+  bool occluded(const Ray& ray) const;
+
+  // The hit data of the point with barycentrics (u, v) on a triangle, as intersect() returns
+  // it (t = 0): light sampling on emissive triangles uses it. Preconditions: valid indices.
+  SurfaceHit point(int mesh, int primitive, std::uint32_t triangle, glm::vec2 barycentric) const;
+
+  const Scene& scene() const { return *scene_; }
+  // Axis-aligned bounds of all triangles (lo > hi when the scene has none).
+  glm::vec3 bounds_lo() const { return lo_; }
+  glm::vec3 bounds_hi() const { return hi_; }
+
+private:
+  struct Impl;
+  const Scene* scene_;
+  std::unique_ptr<Impl> impl_;
+  glm::vec3 lo_, hi_;
+};
+
+} // namespace slf::cook

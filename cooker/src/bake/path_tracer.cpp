@@ -1,0 +1,148 @@
+// based on: Veach 1997, PhD thesis, Ch. 9 (multiple importance sampling, power heuristic,
+// Eq. 9.13) and Ch. 10; Arvo & Kirk 1990, "Particle Transport and Image Synthesis" (Russian
+// roulette); Pharr, Jakob & Humphreys, PBRT 4th ed., Sec. 13.4 (the path integrator's
+// structure: emission at BSDF-sampled vertices weighted against light sampling).
+#include "slf/cook/bake/path_tracer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+
+namespace slf::cook {
+namespace {
+
+// Uniform float in [0, 1): a double from Rng can round up to 1.0f.
+float uniform_float(Rng& rng) {
+  return std::min(static_cast<float>(rng.uniform()), std::nextafter(1.0f, 0.0f));
+}
+
+bool is_black(Spectrum s) { return !(s.x > 0.0f || s.y > 0.0f || s.z > 0.0f); }
+
+float max_component(Spectrum s) { return std::max(s.x, std::max(s.y, s.z)); }
+
+} // namespace
+
+float power_heuristic(float pa, float pb) {
+  const double a = static_cast<double>(pa) * pa, b = static_cast<double>(pb) * pb;
+  if (std::isinf(a)) return 1.0f;
+  return a + b > 0.0 ? static_cast<float>(a / (a + b)) : 0.0f;
+}
+
+PathTracer::PathTracer(const EmbreeScene& geometry, const Lights& lights, PathTracerSettings settings)
+    : geometry_(&geometry), lights_(&lights), settings_(settings) {
+  if (settings.max_bounces < 0 || settings.russian_roulette_bounces < 0)
+    throw std::invalid_argument("path tracer: max_bounces and russian_roulette_bounces must be >= 0");
+}
+
+ShadingPoint PathTracer::shading_point(const SurfaceHit& hit, glm::vec3 w_o) const {
+  const Scene& scene = geometry_->scene();
+  const Material& m = scene.materials[static_cast<std::size_t>(hit.material)];
+  const MaterialInputs in{hit.uv, hit.color};
+  ShadingPoint sp;
+  sp.frame = shading_frame(m, scene.images, in, hit.frame(), hit.has_tangent);
+  sp.geometric_normal = hit.geometric_normal;
+  const bool front = glm::dot(w_o, hit.geometric_normal) >= 0.0f;
+  if (!front) {
+    // Seen from behind: turn the frame over (n and b flip, so it stays right-handed).
+    sp.geometric_normal = -sp.geometric_normal;
+    sp.frame.n = -sp.frame.n;
+    sp.frame.b = -sp.frame.b;
+  }
+  sp.bsdf = evaluate_material(m, scene.images, in);
+  if (front || m.double_sided) sp.emitted = emitted_radiance(m, scene.images, in);
+  return sp;
+}
+
+Spectrum PathTracer::radiance(const Ray& ray, Rng& rng) const {
+  const std::optional<SurfaceHit> hit = geometry_->intersect(ray);
+  Ray sphere_ray = ray;
+  if (hit) sphere_ray.tmax = hit->t;
+  if (const auto sphere = lights_->intersect_spheres(sphere_ray)) return sphere->radiance;
+  const glm::vec3 w_o = -glm::normalize(ray.direction);
+  if (!hit) return lights_->environment(-w_o);
+  const ShadingPoint sp = shading_point(*hit, w_o);
+  return sp.emitted + reflected(*hit, w_o, rng);
+}
+
+Spectrum PathTracer::outgoing_radiance(const SurfaceHit& hit, glm::vec3 w_o, Rng& rng, int samples) const {
+  if (samples < 1) throw std::invalid_argument("outgoing_radiance: samples must be >= 1");
+  const ShadingPoint sp = shading_point(hit, w_o);
+  Spectrum sum(0.0f);
+  for (int i = 0; i < samples; ++i) sum += reflected(hit, w_o, rng);
+  return sp.emitted + sum / static_cast<float>(samples);
+}
+
+Spectrum PathTracer::reflected(const SurfaceHit& first, glm::vec3 w_o, Rng& rng) const {
+  Spectrum L(0.0f);
+  Spectrum beta(1.0f);
+  SurfaceHit hit = first;
+  glm::vec3 wo = w_o;
+  ShadingPoint sp = shading_point(hit, wo);
+  // `bounce` is the number of reflections of the paths that leave this vertex.
+  for (int bounce = 1; bounce <= settings_.max_bounces; ++bounce) {
+    const glm::vec3 wo_local = sp.frame.to_local(wo);
+    if (!(wo_local.z > 0.0f)) break;
+
+    // Next-event estimation.
+    if (sp.bsdf.has_smooth() && !lights_->empty()) {
+      const glm::vec3 u(uniform_float(rng), uniform_float(rng), uniform_float(rng));
+      if (const auto ls = lights_->sample(hit.position, sp.frame.n, u);
+          ls && glm::dot(ls->wi, sp.geometric_normal) > 0.0f) {
+        const glm::vec3 wi_local = sp.frame.to_local(ls->wi);
+        const Spectrum f = sp.bsdf.eval(wo_local, wi_local);
+        if (!is_black(f) && !is_black(ls->radiance) &&
+            !geometry_->occluded(spawn_ray(hit, ls->wi, ls->distance))) {
+          const float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, sp.bsdf.pdf(wo_local, wi_local));
+          L += beta * f * ls->radiance * (wi_local.z * w / ls->pdf);
+        }
+      }
+    }
+
+    // Continue along a BSDF sample.
+    const glm::vec2 u2(uniform_float(rng), uniform_float(rng));
+    const std::optional<BsdfSample> bs = sp.bsdf.sample(wo_local, u2, uniform_float(rng));
+    if (!bs) break;
+    const glm::vec3 wi = glm::normalize(sp.frame.to_world(bs->wi));
+    if (!(glm::dot(wi, sp.geometric_normal) > 0.0f)) break;
+    beta *= bs->weight;
+    if (is_black(beta)) break;
+
+    const Ray ray = spawn_ray(hit, wi);
+    const std::optional<SurfaceHit> next = geometry_->intersect(ray);
+    Ray sphere_ray = ray;
+    if (next) sphere_ray.tmax = next->t;
+    if (const auto sphere = lights_->intersect_spheres(sphere_ray)) {
+      const float w = bs->delta ? 1.0f : power_heuristic(bs->pdf, lights_->pdf_sphere(sphere->light, hit.position));
+      L += beta * sphere->radiance * w;
+      break; // spherical lights absorb
+    }
+    if (!next) {
+      const Spectrum le = lights_->environment(wi);
+      if (!is_black(le)) {
+        const float w = bs->delta ? 1.0f : power_heuristic(bs->pdf, lights_->pdf_environment(sp.frame.n, wi));
+        L += beta * le * w;
+      }
+      break;
+    }
+    const ShadingPoint sp_next = shading_point(*next, -wi);
+    if (!is_black(sp_next.emitted)) {
+      const float w = bs->delta ? 1.0f : power_heuristic(bs->pdf, lights_->pdf_area(hit.position, *next));
+      L += beta * sp_next.emitted * w;
+    }
+
+    if (bounce >= settings_.russian_roulette_bounces && bounce < settings_.max_bounces) {
+      const float q = std::min(0.95f, max_component(beta));
+      if (uniform_float(rng) >= q) break;
+      beta /= q;
+    }
+    hit = *next;
+    wo = -wi;
+    sp = sp_next;
+  }
+  return L;
+}
+
+} // namespace slf::cook
