@@ -24,6 +24,8 @@ target_compile_options(slf_cooker PRIVATE -Wno-conversion -Wno-shadow)
 
 add_subdirectory(src/import)
 add_subdirectory(src/bake)
+add_subdirectory(src/place)
+add_subdirectory(src/slfbake)
 add_subdirectory(src/format)
 
 add_executable(slf-eval tools/slf_eval.cpp)
