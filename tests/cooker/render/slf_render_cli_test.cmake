@@ -1,0 +1,40 @@
+# slf-render as a process: a small render of a shared sample writes the image; bad arguments
+# and bad scenes give the documented exit codes and leave an existing output untouched.
+# Run by CTest with -DSLF_RENDER=<binary> -DWORK_DIR=<scratch> -DSAMPLES=<gltf-samples dir>.
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+
+function(run_render expected_rc expected_text)
+  execute_process(COMMAND "${SLF_RENDER}" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL expected_rc)
+    message(FATAL_ERROR "slf-render ${ARGN}: exit ${rc}, expected ${expected_rc}\nstdout: ${out}\nstderr: ${err}")
+  endif()
+  if(NOT "${expected_text}" STREQUAL "" AND NOT "${out}${err}" MATCHES "${expected_text}")
+    message(FATAL_ERROR "slf-render ${ARGN}: output lacks '${expected_text}'\nstdout: ${out}\nstderr: ${err}")
+  endif()
+endfunction()
+
+set(box "${SAMPLES}/Box/glTF-Binary/Box.glb")
+if(NOT EXISTS "${box}")
+  message(STATUS "skipped: ${box} not found (the shared samples sit beside the repository)")
+  return()
+endif()
+set(out "${WORK_DIR}/box.pfm")
+run_render(0 "wrote" "${box}" -o "${out}" --size 32x24 --spp 4 --threads 2)
+file(SIZE "${out}" size)
+if(NOT size EQUAL 9230) # "PF\n32 24\n-1.0\n" (14 bytes) + 32*24*12
+  message(FATAL_ERROR "unexpected PFM size ${size}")
+endif()
+file(READ "${out}" before HEX)
+
+run_render(2 "size" "${box}" -o "${out}" --size 0x10)
+run_render(2 "unknown image format" "${box}" -o "${WORK_DIR}/box.jpg")
+run_render(2 "go together" "${box}" -o "${out}" --look-from 1,2,3)
+run_render(2 "camera 5 does not exist" "${box}" -o "${out}" --camera 5)
+run_render(1 "missing.gltf" "${WORK_DIR}/missing.gltf" -o "${out}")
+file(WRITE "${WORK_DIR}/bad.gltf" "{ not json")
+run_render(1 "bad.gltf" "${WORK_DIR}/bad.gltf" -o "${out}")
+file(READ "${out}" after HEX)
+if(NOT before STREQUAL after)
+  message(FATAL_ERROR "a failed run changed the existing output")
+endif()
