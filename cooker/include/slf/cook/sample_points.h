@@ -35,7 +35,8 @@ struct ObjectSamples {
   // Texel mode: width * height entries, row-major (row 0 at v = 0): the index into `points`
   // of the texel's sample, after dilation every texel a bilinear lookup can touch has one;
   // -1 for texels outside every triangle's footprint. Vertex mode: for each primitive in
-  // order, for each of its vertices, the index into `points` (so it has sum of vertex counts).
+  // order, for each of its vertices, the index into `points` (so it has sum of vertex counts
+  // entries), -1 for a vertex that no triangle uses.
   std::vector<std::int32_t> lookup;
 };
 
