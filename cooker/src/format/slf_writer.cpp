@@ -323,7 +323,7 @@ void write_slf(const std::filesystem::path& path, const SlfAsset& asset, const S
 }
 
 SlfObject make_slf_object(std::string name, const EncodedSlf& encoded, const SlfEncodeParams& params,
-                          const Placement& placement, const BakeParams& bake) {
+                          const Placement& placement, const BakeInfo& bake) {
   SlfObject o;
   o.name = std::move(name);
   o.placement = placement;

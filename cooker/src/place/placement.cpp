@@ -216,7 +216,7 @@ std::vector<ObjectSamples> place_samples(const Scene& scene, const PlacementOpti
     if (choice.set) {
       const int res = resolutions[mi];
       place::TexelPlacement tp = place::place_texels(choice.triangles, res, options.dilation_rings);
-      obj.kind = PlacementKind::texel;
+      obj.kind = PlacementKind::texel_grid;
       obj.width = obj.height = res;
       obj.uv_set = *choice.set;
       obj.points = std::move(tp.points);
@@ -247,7 +247,7 @@ std::string format_placement_report(const PlacementReport& report) {
   std::ostringstream s;
   for (const ObjectPlacementReport& r : report.objects) {
     s << "mesh '" << r.name << "': ";
-    if (r.kind == PlacementKind::texel) {
+    if (r.kind == PlacementKind::texel_grid) {
       s << "texel " << r.width << "x" << r.height << ", " << r.reason << ": " << r.covered_texels
         << " covered + " << r.dilated_texels << " dilated texels, ";
     } else {

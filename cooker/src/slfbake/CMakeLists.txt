@@ -1,1 +1,13 @@
-# Filled in by the work on this folder.
+# The SLF bake (docs/bake.md, "The SLF bake"): HRDFs of sample points into a RawSlf, and the
+# RawSlf cache. xxHash is the imported target runtime/src/format creates (GLOBAL).
+set(SLF_SLFBAKE_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/slf_bake.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/point_estimators.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/raw_slf_cache.cpp
+)
+target_sources(slf_cooker PRIVATE ${SLF_SLFBAKE_SOURCES})
+target_link_libraries(slf_cooker PRIVATE PkgConfig::slf_xxhash)
+# slf_cooker turns -Wshadow and -Wconversion off for Eigen's sake; these files use no Eigen, so
+# they keep the project's full warning set.
+set_source_files_properties(${SLF_SLFBAKE_SOURCES} TARGET_DIRECTORY slf_cooker
+  PROPERTIES COMPILE_OPTIONS "-Wshadow;-Wconversion")

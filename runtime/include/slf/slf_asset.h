@@ -30,15 +30,16 @@ struct Placement {
   friend bool operator==(const Placement&, const Placement&) = default;
 };
 
-// What the bake was run with: the angular resolution, samples per pixel, the seed, and
-// Eq. 5's peak l (the brightest light's emitted radiance) the metrics were measured against.
-struct BakeParams {
+// What the bake was run with, as far as a reader needs it (slf::cook::BakeParams holds the
+// full settings): the angular resolution, samples per pixel, the seed, and Eq. 5's peak l
+// (the brightest light's emitted radiance) the metrics were measured against.
+struct BakeInfo {
   std::uint32_t m1 = 0;
   std::uint32_t m2 = 0;
   std::uint32_t spp = 0;
   std::uint64_t seed = 0;
   double peak = 1.0;
-  friend bool operator==(const BakeParams&, const BakeParams&) = default;
+  friend bool operator==(const BakeInfo&, const BakeInfo&) = default;
 };
 
 // The codec parameters a plane was cooked with, with the paper's names (docs/codecs.md).
@@ -71,7 +72,7 @@ struct SlfPlane {
 struct SlfObject {
   std::string name; // UTF-8, as given (the glTF node or mesh name)
   Placement placement;
-  BakeParams bake;
+  BakeInfo bake;
   std::array<SlfPlane, 3> planes; // indexed by PlaneId (raw_slf.h): Y, Cb, Cr
   CookMetrics rgb;                // the object as linear RGB; bytes = sum of the planes (not stored: the reader derives it)
 };

@@ -42,7 +42,7 @@ Mesh mesh_from_uv(const std::string& name, const std::vector<glm::vec2>& uv,
 
 TEST(PlaceOverlap, OverlappingTexcoord0FallsBackToTexcoord1) {
   const ObjectPlacementReport r = report_for(test::overlapping_quad(true));
-  EXPECT_EQ(r.kind, PlacementKind::texel);
+  EXPECT_EQ(r.kind, PlacementKind::texel_grid);
   EXPECT_EQ(r.reason, "TEXCOORD_1");
   const auto out = place_samples(scene_of({test::overlapping_quad(true)}), PlacementOptions{});
   EXPECT_EQ(out[0].uv_set, 1);
@@ -215,7 +215,7 @@ TEST(PlaceFrames, OrthonormalTangentFramesAtSamplePoints) {
   PlacementOptions o;
   o.resolution = 16;
   const auto out = place_samples(s, o);
-  ASSERT_EQ(out[0].kind, PlacementKind::texel);
+  ASSERT_EQ(out[0].kind, PlacementKind::texel_grid);
   ASSERT_EQ(out[1].kind, PlacementKind::vertex);
   expect_orthonormal_frames(s, out[0]);
   expect_orthonormal_frames(s, out[1]);

@@ -61,7 +61,7 @@ TEST(PlaceTexel, UnitQuadCoversEveryTexelAtItsCentre) {
   const auto out = place_samples(s, texel_options(8, 2), &rep);
   ASSERT_EQ(out.size(), 1u);
   const ObjectSamples& o = out[0];
-  EXPECT_EQ(o.kind, PlacementKind::texel);
+  EXPECT_EQ(o.kind, PlacementKind::texel_grid);
   EXPECT_EQ(o.width, 8);
   EXPECT_EQ(o.height, 8);
   EXPECT_EQ(o.uv_set, 0);

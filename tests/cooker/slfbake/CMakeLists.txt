@@ -1,1 +1,10 @@
-# Filled in by the work on this folder.
+# Tests of the SLF bake (suites SlfBake*).
+set(SLF_SLFBAKE_TEST_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/slf_bake_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/slf_bake_speedup_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/raw_slf_cache_test.cpp
+)
+target_sources(slf_cooker_tests PRIVATE ${SLF_SLFBAKE_TEST_SOURCES})
+# The test target turns -Wshadow off for Eigen's sake; these tests use no Eigen.
+set_source_files_properties(${SLF_SLFBAKE_TEST_SOURCES} TARGET_DIRECTORY slf_cooker_tests
+  PROPERTIES COMPILE_OPTIONS "-Wshadow")

@@ -62,7 +62,7 @@ struct PlacementOptions {
 struct ObjectPlacementReport {
   std::string name; // Scene::meshes[mesh].name
   int mesh = -1;
-  PlacementKind kind = PlacementKind::texel;
+  PlacementKind kind = PlacementKind::texel_grid;
   // Why this mode and UV set: "TEXCOORD_1", "TEXCOORD_0 (no overlaps)", or for vertex mode
   // "vertex: " and the reasons each present UV set was rejected, "; "-separated, TEXCOORD_1
   // first: "TEXCOORD_0 overlaps in 3 triangle pairs" ("1 triangle pair"; "at least 10000

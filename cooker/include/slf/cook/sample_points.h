@@ -9,6 +9,8 @@
 
 #include <glm/vec2.hpp>
 
+#include "slf/slf_asset.h"
+
 namespace slf::cook {
 
 // A point on a triangle of a mesh's primitive, in the terms EmbreeScene::point() takes, so
@@ -19,15 +21,14 @@ struct SamplePoint {
   glm::vec2 barycentric{0.0f};  // Embree's (u, v): p = (1 - u - v) p0 + u p1 + v p2
 };
 
-enum class PlacementKind : std::uint8_t {
-  texel = 0,  // a width x height grid in a lightmap UV set (the paper's regular (u, v) grid)
-  vertex = 1, // one HRDF per vertex (the paper's second option, where no usable UV set exists)
-};
+// The kind of placement is the asset's own slf::PlacementKind (slf_asset.h): texel_grid, a
+// width x height grid in a lightmap UV set (the paper's regular (u, v) grid), or vertex, one
+// HRDF per vertex (the paper's second option, where no usable UV set exists).
 
 struct ObjectSamples {
   std::string name;    // Scene::meshes[mesh].name
   int mesh = -1;       // Scene::meshes index
-  PlacementKind kind = PlacementKind::texel;
+  PlacementKind kind = PlacementKind::texel_grid;
   int width = 0;       // texel mode: grid size; vertex mode: 0
   int height = 0;
   int uv_set = 0;      // texel mode: 0 = TEXCOORD_0, 1 = TEXCOORD_1

@@ -56,6 +56,6 @@ void write_slf(const std::filesystem::path& path, const SlfAsset& asset, const S
 // requested parameters (tau = params.clusters, k, t, epsilon per plane) and the metrics and
 // byte costs it measured.
 SlfObject make_slf_object(std::string name, const EncodedSlf& encoded, const SlfEncodeParams& params,
-                          const Placement& placement, const BakeParams& bake);
+                          const Placement& placement, const BakeInfo& bake);
 
 } // namespace slf::cook

@@ -1,0 +1,1 @@
+target_sources(slf_cooker_tests PRIVATE pipeline_test.cpp)
