@@ -4,15 +4,10 @@
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 
-function(run_eval expected_rc expected_text)
-  execute_process(COMMAND "${SLF_EVAL}" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL expected_rc)
-    message(FATAL_ERROR "slf-eval ${ARGN}: exit ${rc}, expected ${expected_rc}\nstdout: ${out}\nstderr: ${err}")
-  endif()
-  if(NOT "${expected_text}" STREQUAL "" AND NOT "${out}${err}" MATCHES "${expected_text}")
-    message(FATAL_ERROR "slf-eval ${ARGN}: output lacks '${expected_text}'\nstdout: ${out}\nstderr: ${err}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/../cli_expect.cmake)
+macro(run_eval expected_rc expected_text)
+  expect_cli(${expected_rc} "${expected_text}" COMMAND "${SLF_EVAL}" ${ARGN})
+endmacro()
 
 set(csv "${WORK_DIR}/results.csv")
 run_eval(0 "PSNR Eq.5" --synthetic fig4 --spatial 6 --roughness 0.05 --coefficients 2,4 --clusters 2
