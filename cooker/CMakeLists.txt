@@ -27,11 +27,16 @@ add_subdirectory(src/bake)
 add_subdirectory(src/place)
 add_subdirectory(src/slfbake)
 add_subdirectory(src/render)
+add_subdirectory(src/cook)
 add_subdirectory(src/format)
 
 add_executable(slf-eval tools/slf_eval.cpp)
 target_link_libraries(slf-eval PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
 slf_target_defaults(slf-eval)
+
+add_executable(slf-cook tools/slf_cook.cpp)
+target_link_libraries(slf-cook PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
+slf_target_defaults(slf-cook)
 
 add_executable(slf-render tools/slf_render.cpp)
 target_link_libraries(slf-render PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
