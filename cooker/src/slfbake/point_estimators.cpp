@@ -38,6 +38,22 @@ glm::vec3 stratum_direction(const BakeParams& p, const TangentFrame& hrdf, glm::
   return w;
 }
 
+// Fills cells[xi1 * m2 + xi2] with the mean of estimate(w_o) over the cell's k x k jittered
+// strata, in the fixed order both estimators share (so their random streams line up).
+template <class Estimate>
+void average_over_strata(const BakeParams& p, const TangentFrame& hrdf, glm::vec3 ng, Rng& rng, std::span<Spectrum> cells,
+                         Estimate&& estimate) {
+  const int k = p.cell_strata;
+  const float inv_s = 1.0f / static_cast<float>(k * k);
+  for (int xi1 = 0; xi1 < p.m1; ++xi1)
+    for (int xi2 = 0; xi2 < p.m2; ++xi2) {
+      Spectrum sum(0.0f);
+      for (int sx = 0; sx < k; ++sx)
+        for (int sy = 0; sy < k; ++sy) sum += estimate(stratum_direction(p, hrdf, ng, xi1, xi2, sx, sy, rng));
+      cells[static_cast<std::size_t>(xi1 * p.m2 + xi2)] = sum * inv_s;
+    }
+}
+
 // Radiance arriving at the sample point from direction wi, split into the emission of what the
 // ray sees first (the direct part, which light sampling can also produce) and the light that
 // surface reflects (the indirect part, which only the cosine and BSDF strategies produce), and
@@ -93,19 +109,9 @@ struct Incident {
 
 void bake_point_per_direction(const PointBakeContext& ctx, const SurfaceHit& hit, Rng& rng, std::span<Spectrum> cells) {
   const BakeParams& p = *ctx.params;
-  const TangentFrame hrdf = hit.frame();
-  const int k = p.cell_strata;
-  const float inv_s = 1.0f / static_cast<float>(k * k);
-  for (int xi1 = 0; xi1 < p.m1; ++xi1)
-    for (int xi2 = 0; xi2 < p.m2; ++xi2) {
-      Spectrum sum(0.0f);
-      for (int sx = 0; sx < k; ++sx)
-        for (int sy = 0; sy < k; ++sy) {
-          const glm::vec3 w_o = stratum_direction(p, hrdf, hit.geometric_normal, xi1, xi2, sx, sy, rng);
-          sum += ctx.tracer->outgoing_radiance(hit, w_o, rng, p.direction_paths);
-        }
-      cells[static_cast<std::size_t>(xi1 * p.m2 + xi2)] = sum * inv_s;
-    }
+  average_over_strata(p, hit.frame(), hit.geometric_normal, rng, cells, [&](glm::vec3 w_o) {
+    return ctx.tracer->outgoing_radiance(hit, w_o, rng, p.direction_paths);
+  });
 }
 
 void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& hit, Rng& rng,
@@ -161,54 +167,45 @@ void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& h
     incident.push_back({local, ls->radiance, Spectrum(0.0f), density, 0.0f, ls->delta});
   }
 
-  const int k = p.cell_strata;
-  const float inv_s = 1.0f / static_cast<float>(k * k);
-  for (int xi1 = 0; xi1 < p.m1; ++xi1)
-    for (int xi2 = 0; xi2 < p.m2; ++xi2) {
-      Spectrum sum(0.0f);
-      for (int sx = 0; sx < k; ++sx)
-        for (int sy = 0; sy < k; ++sy) {
-          const glm::vec3 w_o = stratum_direction(p, hrdf, ng, xi1, xi2, sx, sy, rng);
-          const glm::vec3 wo = frame.to_local(w_o);
-          Spectrum L = sp.emitted;
-          if (wo.z > 0.0f) {
-            // Shared samples: f L cos / (N_c p_c + N_l p_l + N_b p_b(.|w_o)) per sample; the
-            // indirect part has no light strategy in its sum.
-            for (const Incident& s : incident) {
-              const Spectrum f = bsdf.eval(wo, s.wi);
-              if (is_black(f)) continue;
-              if (s.delta) {
-                L += f * s.emitted * (s.wi.z / s.direct_density);
-                continue;
-              }
-              const float pb = fn_guided * bsdf.pdf(wo, s.wi);
-              Spectrum li = s.emitted / (s.direct_density + pb);
-              if (!is_black(s.reflected)) li += s.reflected / (s.indirect_density + pb);
-              L += f * li * s.wi.z;
-            }
-            // Samples guided by w_o: the same weights for smooth lobes; a delta lobe has only
-            // this strategy, weight 1.
-            for (int j = 0; j < n_guided; ++j) {
-              const glm::vec2 u2(uniform_float(rng), uniform_float(rng));
-              const std::optional<BsdfSample> bs = bsdf.sample(wo, u2, uniform_float(rng));
-              if (!bs) continue;
-              const glm::vec3 wi = glm::normalize(frame.to_world(bs->wi));
-              if (!(glm::dot(wi, ng) > 0.0f)) continue;
-              const Probe pr = probe(ctx, hit, frame.n, wi, rng);
-              if (bs->delta) {
-                L += bs->weight * (pr.emitted + pr.reflected) / fn_guided;
-                continue;
-              }
-              const Spectrum f = bsdf.eval(wo, bs->wi);
-              const float pc = fn_cos * bs->wi.z * kInvPi, pb = fn_guided * bs->pdf;
-              const Spectrum li = pr.emitted / (pc + fn_light * pr.light_pdf + pb) + pr.reflected / (pc + pb);
-              L += f * li * bs->wi.z;
-            }
-          }
-          sum += L;
+  average_over_strata(p, hrdf, ng, rng, cells, [&](glm::vec3 w_o) {
+    const glm::vec3 wo = frame.to_local(w_o);
+    Spectrum L = sp.emitted;
+    if (wo.z > 0.0f) {
+      // Shared samples: f L cos / (N_c p_c + N_l p_l + N_b p_b(.|w_o)) per sample; the
+      // indirect part has no light strategy in its sum.
+      for (const Incident& s : incident) {
+        const Spectrum f = bsdf.eval(wo, s.wi);
+        if (is_black(f)) continue;
+        if (s.delta) {
+          L += f * s.emitted * (s.wi.z / s.direct_density);
+          continue;
         }
-      cells[static_cast<std::size_t>(xi1 * p.m2 + xi2)] = sum * inv_s;
+        const float pb = fn_guided * bsdf.pdf(wo, s.wi);
+        Spectrum li = s.emitted / (s.direct_density + pb);
+        if (!is_black(s.reflected)) li += s.reflected / (s.indirect_density + pb);
+        L += f * li * s.wi.z;
+      }
+      // Samples guided by w_o: the same weights for smooth lobes; a delta lobe has only
+      // this strategy, weight 1.
+      for (int j = 0; j < n_guided; ++j) {
+        const glm::vec2 u2(uniform_float(rng), uniform_float(rng));
+        const std::optional<BsdfSample> bs = bsdf.sample(wo, u2, uniform_float(rng));
+        if (!bs) continue;
+        const glm::vec3 wi = glm::normalize(frame.to_world(bs->wi));
+        if (!(glm::dot(wi, ng) > 0.0f)) continue;
+        const Probe pr = probe(ctx, hit, frame.n, wi, rng);
+        if (bs->delta) {
+          L += bs->weight * (pr.emitted + pr.reflected) / fn_guided;
+          continue;
+        }
+        const Spectrum f = bsdf.eval(wo, bs->wi);
+        const float pc = fn_cos * bs->wi.z * kInvPi, pb = fn_guided * bs->pdf;
+        const Spectrum li = pr.emitted / (pc + fn_light * pr.light_pdf + pb) + pr.reflected / (pc + pb);
+        L += f * li * bs->wi.z;
+      }
     }
+    return L;
+  });
 }
 
 } // namespace slf::cook::detail
