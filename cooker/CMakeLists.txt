@@ -6,6 +6,7 @@ add_library(slf_cooker
   src/kmeans.cpp
   src/encode_plane.cpp
   src/encode_slf.cpp
+  src/lod_metrics.cpp
   src/metrics.cpp
   src/synthetic_fig4.cpp
   src/npy_io.cpp

@@ -7,6 +7,7 @@ add_library(slf_runtime
   src/raw_slf.cpp
   src/encoded_plane.cpp
   src/sh_basis.cpp
+  src/lod.cpp
   src/decode/decode.cpp
   src/decode/ceob_decode.cpp
   src/decode/cpca_decode.cpp

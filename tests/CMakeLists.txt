@@ -8,6 +8,7 @@ add_executable(slf_runtime_tests
   runtime/ycbcr_test.cpp
   runtime/sh_basis_test.cpp
   runtime/encoded_plane_test.cpp
+  runtime/lod_test.cpp
 )
 target_link_libraries(slf_runtime_tests PRIVATE slf::runtime GTest::gtest_main)
 slf_target_defaults(slf_runtime_tests)

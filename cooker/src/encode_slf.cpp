@@ -9,9 +9,47 @@
 #include "slf/ycbcr.h"
 
 namespace slf::cook {
+namespace {
 
-EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params) {
-  const auto start = std::chrono::steady_clock::now();
+using Clock = std::chrono::steady_clock;
+
+// A plane as it is encoded: full resolution, or 2x downsampled (`storage` holds it then).
+const HrdfPlane& source_plane(const HrdfPlane& full, const PlaneParams& pp, HrdfPlane& storage) {
+  if (!pp.subsample_2x) return full;
+  storage = downsample_2x(full);
+  return storage;
+}
+
+// Runs `f`, prefixing the plane's name to what it throws.
+template <class F>
+auto for_plane(int p, F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(kPlaneNames[p]) + " plane: " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(kPlaneNames[p]) + " plane: " + e.what());
+  }
+}
+
+} // namespace
+
+SlfClusters cluster_slf(const RawSlf& slf, const SlfEncodeParams& params) {
+  SlfClusters out;
+  for (int p = 0; p < 3; ++p) {
+    HrdfPlane storage;
+    const HrdfPlane& source = source_plane(slf.planes[p], params.planes[p], storage);
+    out[p] = for_plane(p, [&] {
+      return kmeans_l1(HrdfSet{source.values, source.m1, source.m2},
+                       {.clusters = params.clusters, .seed = params.options.seed, .threads = params.options.threads})
+          .cluster_of;
+    });
+  }
+  return out;
+}
+
+EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params, const SlfClusters& clusters) {
+  const auto start = Clock::now();
   const Codec& codec = codec_for(params.method);
   EncodedSlf out;
   std::array<HrdfPlane, 3> decoded;
@@ -19,29 +57,36 @@ EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params) {
     const HrdfPlane& full = slf.planes[p];
     PlaneParams pp = params.planes[p];
     pp.codec.peak = slf.peak;
-    const HrdfPlane coarse = pp.subsample_2x ? downsample_2x(full) : HrdfPlane{};
-    const HrdfPlane& source = pp.subsample_2x ? coarse : full;
-    try {
+    HrdfPlane storage;
+    const HrdfPlane& source = source_plane(full, pp, storage);
+    out.planes[p] = for_plane(p, [&] {
       codec.check(pp.codec, source.m1, source.m2);
-      std::vector<std::uint32_t> ids(source.n, 0);
-      if (codec.uses_clusters()) {
-        ids = kmeans_l1(HrdfSet{source.values, source.m1, source.m2},
-                        {.clusters = params.clusters, .seed = params.options.seed, .threads = params.options.threads})
-                  .cluster_of;
-      }
-      out.planes[p] = encode_plane(source, ids, codec, pp.codec, params.options);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string(kPlaneNames[p]) + " plane: " + e.what());
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(std::string(kPlaneNames[p]) + " plane: " + e.what());
-    }
+      if (!codec.uses_clusters()) return encode_plane(source, std::vector<std::uint32_t>(source.n, 0), codec, pp.codec, params.options);
+      if (clusters[p].size() != source.n)
+        throw std::invalid_argument("cluster ids do not match the plane (" + std::to_string(clusters[p].size()) + " for " +
+                                    std::to_string(source.n) + " HRDFs)");
+      return encode_plane(source, clusters[p], codec, pp.codec, params.options);
+    });
     if (pp.subsample_2x) out.planes[p].subsample = 2;
     out.bytes[p] = codec.byte_cost(out.planes[p]);
     decoded[p] = decode_plane(out.planes[p]);
     out.metrics[p] = compare_planes(full, decoded[p], slf.peak);
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  out.rgb = compare_rgb(slf, decoded);
+  return out;
+}
 
+EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params) {
+  const auto start = Clock::now();
+  SlfClusters clusters;
+  if (codec_for(params.method).uses_clusters()) clusters = cluster_slf(slf, params);
+  EncodedSlf out = encode_slf(slf, params, clusters);
+  out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return out;
+}
+
+PlaneMetrics compare_rgb(const RawSlf& slf, const std::array<HrdfPlane, 3>& decoded) {
   double sse = 0.0, max_value = 0.0;
   for (std::size_t j = 0; j < slf.planes[0].values.size(); ++j) {
     const glm::vec3 ref = ycbcr_to_rgb({slf.planes[0].values[j], slf.planes[1].values[j], slf.planes[2].values[j]});
@@ -52,8 +97,7 @@ EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params) {
       max_value = std::max(max_value, std::abs(static_cast<double>(ref[c])));
     }
   }
-  out.rgb = metrics_from_sums(sse, max_value, slf.n, slf.planes[0].hrdf_size() * 3, slf.peak);
-  return out;
+  return metrics_from_sums(sse, max_value, slf.n, slf.planes[0].hrdf_size() * 3, slf.peak);
 }
 
 std::size_t raw_bytes_fp16(const RawSlf& slf) {

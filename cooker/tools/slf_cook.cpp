@@ -1,25 +1,30 @@
 // slf-cook: glTF scene in, compressed surface light field asset out. A thin shell over
-// slf::cook::cook_scene: argument parsing, progress, the report and exit codes.
+// slf::cook::cook_scene: arguments and the JSON config, progress, the report, the depfile and
+// exit codes (docs/cook.md).
 //
 // Exit codes: 0 success, 1 invalid input, 2 invalid arguments, 3 I/O failure, 4 internal
 // error, 130 cancelled. Errors go to stderr as "slf-cook: error: <file>: <where>: <what>".
 #include <atomic>
-#include <chrono>
+#include <cmath>
+#include <span>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "progress_bar.h"
 #include "slf/cook/codec_registry.h"
 #include "slf/cook/cook.h"
-#include "slf/cook/gltf_import.h"
+#include "slf/cook/cook_config.h"
+#include "slf/cook/staged_file.h"
 
 namespace {
+
+using namespace slf;
+using namespace slf::cook;
 
 std::atomic<bool> g_cancel{false};
 extern "C" void on_sigint(int) { g_cancel = true; }
@@ -29,94 +34,188 @@ int fail(int code, const std::string& what) {
   return code;
 }
 
+void print_report(const CookReport& report) {
+  fmt::print("{:<20} {:>6} {:<5} {:>5} {:>9} {:>9} {:>10} {:>7} {:>8} {:>8}\n", "object", "HRDFs", "meth", "tau",
+             "PSNR Y", "PSNR RGB", "bytes", "ratio", "bake", "encode");
+  for (const CookObjectReport& o : report.objects) {
+    if (o.encodings.empty()) fmt::print("{:<20} {:>6} (no samples: not in the asset)\n", o.name, o.hrdfs);
+    for (const auto& e : o.encodings)
+      fmt::print("{:<20} {:>6} {:<5} {:>5} {:>9.2f} {:>9.2f} {:>10} {:>6.1f}x {:>8} {:>8}\n", o.name, o.hrdfs,
+                 method_name(e.method), e.clusters, e.planes[0].psnr_eq5, e.rgb.psnr_eq5, e.total_bytes(),
+                 static_cast<double>(e.raw_bytes) / static_cast<double>(std::max<std::size_t>(e.total_bytes(), 1)),
+                 o.cache_hit ? "cached" : fmt::format("{:.1f}s", o.bake_seconds),
+                 e.cache_hit ? "cached" : fmt::format("{:.1f}s", e.seconds));
+  }
+  // LOD: what a streamer shows after each halving of the coefficients (RGB PSNR, Eq. 5).
+  bool header = false;
+  for (const CookObjectReport& o : report.objects)
+    for (const auto& e : o.encodings) {
+      if (e.lod.size() < 2) continue;
+      if (!header) {
+        fmt::print("\nLOD (coefficients Y/Cb/Cr: PSNR RGB)\n");
+        header = true;
+      }
+      std::string line = fmt::format("{:<20} {:<5}", o.name, method_name(e.method));
+      for (const LodLevelMetrics& l : e.lod)
+        line += fmt::format("  L{} {}/{}/{}: {:.2f}", l.level, l.coefficients[0], l.coefficients[1], l.coefficients[2],
+                            l.rgb.psnr_eq5);
+      fmt::print("{}\n", line);
+    }
+  fmt::print("\nwork: {} bakes, {} clusterings, {} encodings; {:.1f} s (import {:.1f}, bake {:.1f}, cluster {:.1f}, "
+             "encode {:.1f}, write {:.1f})\n",
+             report.bakes, report.clusterings, report.encodes, report.total_seconds, report.import_seconds,
+             report.bake_seconds, report.cluster_seconds, report.encode_seconds, report.write_seconds);
+  for (const auto& p : report.outputs) fmt::print("wrote {}\n", p.string());
+}
+
+int exit_code(CookErrorKind kind) { return static_cast<int>(kind); }
+
 } // namespace
 
 int main(int argc, char** argv) {
-  using namespace slf;
-  using namespace slf::cook;
   CLI::App app{"slf-cook: bake and compress the surface light fields of a glTF scene into a .slf asset"};
-  CookSettings s;
-  std::string scene, out, angular = "32x16", report_path;
-  std::vector<std::string> methods{"ceob"};
-  std::vector<std::uint32_t> sparsity{32, 16, 16};
-  std::string cache;
-  bool quiet = false;
+  std::string scene, out, config, angular, report_path, cache, placement, environment, depfile;
+  std::vector<std::string> methods;
+  std::vector<std::uint32_t> sparsity;
+  std::size_t clusters = 0;
+  std::uint32_t exemplars = 0;
+  double epsilon = 0.0;
+  int resolution = 0, spp = 0, lod_levels = 0, threads = 0;
+  std::uint64_t seed = 0;
+  bool quiet = false, chroma = false, no_gltf = false;
   app.add_option("scene", scene, "Scene (.gltf or .glb)")->required();
-  app.add_option("-o,--output", out, "Output folder (receives <scene>.slf)")->required();
+  app.add_option("-o,--output", out, "Output folder: <scene>.slf and <scene>.gltf (or .glb)");
+  app.add_option("--config", config, "JSON config (docs/cook.md); flags override it");
   app.add_option("--method", methods, "ceob, cpca, sh, ksvd; several cook one asset each")->delimiter(',');
-  app.add_option("--clusters", s.clusters, "tau: clusters per plane")->check(CLI::Range(1, 65535));
-  app.add_option("--exemplars", s.exemplars, "k: CEOB exemplar pairs (K-SVD atoms)")->check(CLI::Range(1, 65535));
-  app.add_option("--sparsity", sparsity, "t per plane Y,Cb,Cr")->delimiter(',')->expected(3)->check(CLI::Range(1, 65536));
-  app.add_option("--error", s.epsilon, "CEOB epsilon (per-HRDF RMSE <= epsilon * peak)")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--angular", angular, "HRDF resolution m1xm2");
-  app.add_option("--resolution", s.placement.resolution, "Texels per side of each object's grid")->check(CLI::Range(1, 8192));
-  app.add_option("--spp", s.bake.incident_samples, "Incident samples per point (shared-incident bake)")->check(CLI::Range(1, 1 << 20));
-  app.add_option("--seed", s.seed, "Random seed (same seed, same output)");
-  app.add_option("--threads", s.threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
-  app.add_option("--cache", cache, "RawSlf cache folder: re-cooks with the same bake inputs skip the bake");
+  app.add_option("--clusters", clusters, "tau: clusters per plane")->check(CLI::Range(std::size_t{1}, kMaxClusters));
+  app.add_option("--exemplars", exemplars, "k: CEOB exemplar pairs, K-SVD atoms")->check(CLI::Range(1u, kMaxExemplars));
+  app.add_option("--sparsity", sparsity, "t per plane Y,Cb,Cr")->delimiter(',')->expected(3)->check(CLI::Range(1u, kMaxSparsity));
+  app.add_option("--error", epsilon, "CEOB epsilon (per-HRDF RMSE <= epsilon * peak)")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--angular", angular, "HRDF resolution m1xm2 (default 32x16)");
+  app.add_option("--resolution", resolution, "Texels per side of each object's grid")
+      ->check(CLI::Range(kMinPlacementResolution, kMaxPlacementResolution));
+  app.add_option("--spp", spp, "Incident samples per point")->check(CLI::Range(1, kMaxSpp));
+  app.add_option("--lod-levels", lod_levels, "LOD levels measured and advertised (each halves t)")->check(CLI::Range(1, kMaxLodLevels));
+  app.add_option("--placement", placement, "auto (texels where a UV set allows, else vertices), texel, vertex")
+      ->check(CLI::IsMember({"auto", "texel", "vertex"}));
+  app.add_flag("--chroma-subsample", chroma, "Encode Cb and Cr at half angular resolution");
+  app.add_option("--environment", environment, "Environment: r,g,b radiance or a lat-long .hdr");
+  app.add_option("--seed", seed, "Random seed (same seed, same output)");
+  app.add_option("--threads", threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--cache", cache, "Cache folder: unchanged bakes and encodings are loaded, not redone");
   app.add_option("--report", report_path, "Write the report as JSON");
+  app.add_option("--depfile", depfile, "Write a Make depfile listing every file the cook read");
+  app.add_flag("--no-gltf", no_gltf, "Write only the .slf, not the scene referencing it");
   app.add_flag("--quiet", quiet, "No progress output");
   try {
     app.parse(argc, argv);
-    if (std::sscanf(angular.c_str(), "%dx%d", &s.bake.m1, &s.bake.m2) != 2 || s.bake.m1 < 1 || s.bake.m2 < 1 ||
-        s.bake.m1 > 256 || s.bake.m2 > 256)
-      throw CLI::ValidationError("--angular", fmt::format("'{}' is not m1xm2 with 1..256 each", angular));
-    s.methods.clear();
-    for (const std::string& m : methods) {
-      const Codec* c = find_codec(m);
-      if (!c) throw CLI::ValidationError("--method", fmt::format("unknown method '{}' (ceob, cpca, sh, ksvd)", m));
-      s.methods.push_back(c->method());
-    }
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    fmt::print(stderr, "slf-cook: error: command line: {}\nRun with --help for the options.\n", e.what());
+    return 2;
   }
-  s.scene = scene;
-  s.output_dir = out;
-  s.cache_dir = cache;
-  for (int p = 0; p < 3; ++p) s.sparsity[p] = sparsity[static_cast<std::size_t>(p)];
-  std::signal(SIGINT, on_sigint);
-  const bool tty = isatty(fileno(stderr)) != 0;
-  const auto start = std::chrono::steady_clock::now();
 
+  CookSettings s;
+  CookCliConfig from_config;
   try {
-    const CookReport report = cook_scene(s, [&](const std::string& stage, std::size_t done, std::size_t total) {
-      if (!quiet && (tty || done == total || done == 0)) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        fmt::print(stderr, "{}{}: {}/{}, {:.1f} s{}", tty ? "\r\033[K" : "", stage, done, total, elapsed,
-                   tty && done < total ? "" : "\n");
+    if (!config.empty()) load_cook_config(config, s, &from_config);
+    // Flags given on the command line override the config.
+    const auto given = [&](const char* flag) { return app.count(flag) > 0; };
+    if (given("--method")) {
+      s.methods.clear();
+      for (const std::string& m : methods) {
+        const Codec* c = find_codec(m);
+        if (!c) throw CookError(CookErrorKind::invalid_arguments, "command line", "--method",
+                                fmt::format("unknown method '{}' (ceob, cpca, sh, ksvd)", m));
+        s.methods.push_back(c->method());
       }
+    }
+    if (given("--clusters")) s.clusters = clusters;
+    if (given("--exemplars")) s.exemplars = exemplars;
+    if (given("--sparsity")) s.sparsity = {sparsity[0], sparsity[1], sparsity[2]};
+    if (given("--error")) s.epsilon = epsilon;
+    if (given("--angular")) {
+      const auto a = parse_angular(angular);
+      if (!a) throw CookError(CookErrorKind::invalid_arguments, "command line", "--angular",
+                              fmt::format("'{}' is not m1xm2 with 1..{} each", angular, kMaxAngular));
+      s.bake.m1 = a->first;
+      s.bake.m2 = a->second;
+    }
+    if (given("--resolution")) s.placement.resolution = resolution;
+    if (given("--spp")) s.bake.incident_samples = spp;
+    if (given("--lod-levels")) s.lod_levels = lod_levels;
+    if (given("--placement"))
+      s.placement.mode = placement == "texel" ? PlacementMode::texel
+                         : placement == "vertex" ? PlacementMode::vertex : PlacementMode::automatic;
+    if (given("--chroma-subsample")) s.chroma_subsample = chroma;
+    if (given("--environment")) {
+      ImportOptions::EnvironmentOverride env;
+      float r = 0, g = 0, b = 0;
+      char tail = 0;
+      if (std::sscanf(environment.c_str(), "%f,%f,%f%c", &r, &g, &b, &tail) == 3) {
+        if (!(r >= 0 && g >= 0 && b >= 0 && std::isfinite(r + g + b)))
+          throw CookError(CookErrorKind::invalid_arguments, "command line", "--environment",
+                          fmt::format("'{}': colour components must be finite and >= 0", environment));
+        env.color = glm::vec3(r, g, b);
+      } else {
+        env.hdr_path = environment;
+      }
+      s.environment = env;
+    }
+    if (given("--seed")) s.seed = seed;
+    if (given("--threads")) s.threads = threads;
+    if (given("--cache")) s.cache_dir = cache;
+    if (given("--no-gltf")) s.write_gltf = false;
+    if (given("--quiet")) from_config.quiet = quiet;
+    if (given("--report")) from_config.report = report_path;
+    if (given("--output")) from_config.output = out;
+    if (!from_config.output)
+      throw CookError(CookErrorKind::invalid_arguments, "command line", "--output",
+                      "no output folder: give -o DIR (or \"output\" in the config)");
+    s.scene = scene;
+    s.output_dir = *from_config.output;
+  } catch (const CookError& e) {
+    return fail(exit_code(e.kind()), e.what());
+  }
+
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
+  slf::tools::StageProgress bar(from_config.quiet.value_or(false));
+  try {
+    const CookReport report = cook_scene(s, [&](const CookProgressInfo& p) {
+      bar.update(p.stage, p.item, p.done, p.total);
       return !g_cancel.load();
     });
     for (const std::string& w : report.warnings) fmt::print(stderr, "slf-cook: warning: {}\n", w);
-    fmt::print("{:<20} {:>6} {:<6} {:>10} {:>10} {:>10} {:>8} {:>7}\n", "object", "HRDFs", "method", "PSNR Y", "PSNR RGB",
-               "bytes", "ratio", "bake");
-    for (const CookObjectReport& o : report.objects)
-      for (const auto& e : o.encodings) {
-        const std::size_t bytes = e.bytes[0] + e.bytes[1] + e.bytes[2];
-        fmt::print("{:<20} {:>6} {:<6} {:>10.2f} {:>10.2f} {:>10} {:>7.1f}x {:>6}\n", o.name, o.hrdfs,
-                   method_name(e.method), e.planes[0].psnr_eq5, e.rgb.psnr_eq5, bytes,
-                   static_cast<double>(e.raw_bytes) / static_cast<double>(std::max<std::size_t>(bytes, 1)),
-                   o.cache_hit ? "cached" : fmt::format("{:.1f}s", o.bake_seconds));
+    print_report(report);
+    // The report and depfile are written after the assets: a build system that sees the
+    // depfile knows the outputs are complete.
+    if (from_config.report) {
+      const std::string json = cook_report_json(report) + "\n";
+      try {
+        write_file_atomically(*from_config.report, std::as_bytes(std::span(json)));
+      } catch (const std::exception& e) {
+        return fail(3, e.what());
       }
-    for (const auto& p : report.outputs) fmt::print("wrote {}\n", p.string());
-    if (!report_path.empty()) {
-      std::ofstream json(report_path, std::ios::trunc);
-      json << cook_report_json(report) << "\n";
-      if (!json) return fail(3, fmt::format("{}: cannot write the report", report_path));
+    }
+    if (!depfile.empty()) {
+      const std::filesystem::path target = report.outputs.empty() ? s.output_dir : report.outputs.front();
+      const std::string text = make_depfile(target, report.dependencies);
+      try {
+        write_file_atomically(depfile, std::as_bytes(std::span(text)));
+      } catch (const std::exception& e) {
+        return fail(3, e.what());
+      }
     }
     return 0;
   } catch (const CookCancelled&) {
-    return fail(130, "cancelled; no output written");
-  } catch (const BakeCancelled&) {
-    return fail(130, "cancelled; no output written");
-  } catch (const ImportError& e) {
-    return fail(1, e.what());
-  } catch (const std::invalid_argument& e) {
-    return fail(2, fmt::format("{}: {}", scene, e.what()));
-  } catch (const std::runtime_error& e) {
-    return fail(3, e.what());
+    return fail(130, fmt::format("{}: cancelled; no output written", scene));
+  } catch (const CookError& e) {
+    return fail(exit_code(e.kind()), e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(4, fmt::format("{}: out of memory", scene));
   } catch (const std::exception& e) {
-    return fail(4, fmt::format("internal error: {}", e.what()));
+    return fail(4, fmt::format("{}: internal error: {}", scene, e.what()));
   }
 }

@@ -3,188 +3,511 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "encoding_cache.h"
 #include "slf/cook/bake/embree_scene.h"
 #include "slf/cook/bake/lights.h"
-#include "slf/cook/gltf_import.h"
+#include "slf/cook/codec_registry.h"
+#include "slf/cook/cooked_gltf.h"
 #include "slf/cook/raw_slf_cache.h"
 #include "slf/cook/slf_writer.h"
 
 namespace slf::cook {
 namespace {
 
+namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-void check(const CookSettings& s) {
-  if (s.methods.empty()) throw std::invalid_argument("--method: no method given");
-  if (s.output_dir.empty()) throw std::invalid_argument("--output: no output folder given");
-  if (s.clusters == 0) throw std::invalid_argument("--clusters: tau must be at least 1");
+std::string compose(const std::string& file, const std::string& where, const std::string& what) {
+  std::string s = file;
+  for (const std::string* part : {&where, &what})
+    if (!part->empty()) s += (s.empty() ? "" : ": ") + *part;
+  return s;
 }
 
-SlfEncodeParams encode_params(const CookSettings& s, Method method) {
+[[noreturn]] void bad_setting(const std::string& where, const std::string& what) {
+  throw CookError(CookErrorKind::invalid_arguments, "settings", where, what);
+}
+
+template <class T>
+void in_range(const std::string& where, T v, T lo, T hi) {
+  if (v < lo || v > hi) bad_setting(where, fmt::format("{} is out of range [{}, {}]", v, lo, hi));
+}
+
+void check_sparsity(const std::string& where, const std::array<std::uint32_t, 3>& t) {
+  for (int p = 0; p < 3; ++p) in_range<std::uint32_t>(fmt::format("{}[{}]", where, p), t[p], 1, kMaxSparsity);
+}
+
+// The settings of one object: the scene-wide ones with its overrides applied.
+struct ObjectSettings {
+  std::size_t clusters;
+  std::uint32_t exemplars;
+  std::array<std::uint32_t, 3> sparsity;
+  double epsilon;
+  BakeParams bake;
+};
+
+ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
+  ObjectSettings o{s.clusters, s.exemplars, s.sparsity, s.epsilon, s.bake};
+  o.bake.seed = s.seed;
+  o.bake.threads = s.threads;
+  const auto it = s.objects.find(name);
+  if (it == s.objects.end()) return o;
+  const ObjectOverrides& v = it->second;
+  if (v.clusters) o.clusters = *v.clusters;
+  if (v.exemplars) o.exemplars = *v.exemplars;
+  if (v.sparsity) o.sparsity = *v.sparsity;
+  if (v.epsilon) o.epsilon = *v.epsilon;
+  if (v.spp) o.bake.incident_samples = *v.spp;
+  return o;
+}
+
+SlfEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o, Method method, std::size_t n) {
   SlfEncodeParams p;
   p.method = method;
-  p.clusters = s.clusters;
+  // A RawSlf with fewer HRDFs than tau cannot be clustered into tau groups: such small objects
+  // get as many clusters as they have HRDFs (the cook warns).
+  p.clusters = std::min(o.clusters, n);
   p.options = {.seed = s.seed, .threads = s.threads, .round_to_fp16 = true};
   for (int plane = 0; plane < 3; ++plane) {
     CodecParams& c = p.planes[plane].codec;
-    c.t = s.sparsity[plane];
-    c.epsilon = method == Method::ceob ? s.epsilon : 0.0;
+    c.t = o.sparsity[plane];
+    c.epsilon = method == Method::ceob ? o.epsilon : 0.0;
     // k: CEOB exemplar pairs, CPCA components (= t, coefficients per HRDF), K-SVD atoms.
-    c.k = method == Method::cpca ? s.sparsity[plane] : s.exemplars;
+    c.k = method == Method::cpca ? o.sparsity[plane] : o.exemplars;
+    c.storage_fp16 = true;
+    p.planes[plane].subsample_2x = plane > 0 && s.chroma_subsample;
   }
   return p;
 }
 
-// A RawSlf with fewer HRDFs than tau cannot be clustered into tau groups: the cook clusters
-// such small objects into as many clusters as they have HRDFs, with a warning in the report.
-std::size_t clusters_for(const CookSettings& s, std::size_t n) { return std::min(s.clusters, n); }
-
 double finite_or_max(double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::max(); }
+
+PlaneMetrics metrics_of(const CookMetrics& m) {
+  PlaneMetrics p;
+  p.psnr_eq5 = m.psnr_eq5;
+  p.psnr = m.psnr;
+  p.rmse = m.rmse;
+  return p;
+}
+
+// Where a RawSlf or encoding comes from for one object.
+struct ObjectWork {
+  ObjectSamples samples;
+  ObjectSettings settings;
+  RawSlfCacheKey raw_key{};
+  RawSlf raw;
+  bool baked = false; // raw is valid
+  SlfClusters clusters;
+  bool clustered = false;
+};
 
 } // namespace
 
+CookError::CookError(CookErrorKind kind, std::string file, std::string where, std::string what)
+    : std::runtime_error(compose(file, where, what)), kind_(kind), file_(std::move(file)), where_(std::move(where)),
+      what_(std::move(what)) {}
+
+void check_cook_settings(const CookSettings& s) {
+  if (s.methods.empty()) bad_setting("method", "no method given");
+  for (std::size_t i = 0; i < s.methods.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (s.methods[i] == s.methods[j]) bad_setting("method", fmt::format("'{}' is given twice", method_name(s.methods[i])));
+  if (s.output_dir.empty()) bad_setting("output", "no output folder given");
+  in_range<std::size_t>("clusters", s.clusters, 1, kMaxClusters);
+  in_range<std::uint32_t>("exemplars", s.exemplars, 1, kMaxExemplars);
+  check_sparsity("sparsity", s.sparsity);
+  if (!(s.epsilon >= 0.0 && s.epsilon <= 1.0)) bad_setting("error", fmt::format("{} is out of range [0, 1]", s.epsilon));
+  in_range("lod_levels", s.lod_levels, 1, kMaxLodLevels);
+  in_range("angular", s.bake.m1, 1, kMaxAngular);
+  in_range("angular", s.bake.m2, 1, kMaxAngular);
+  in_range("spp", s.bake.incident_samples, 1, kMaxSpp);
+  in_range("resolution", s.placement.resolution, kMinPlacementResolution, kMaxPlacementResolution);
+  in_range("threads", s.threads, 0, 1024);
+  for (const auto& [name, o] : s.objects) {
+    const std::string at = "objects." + name;
+    if (o.resolution) in_range(at + ".resolution", *o.resolution, kMinPlacementResolution, kMaxPlacementResolution);
+    if (o.spp) in_range(at + ".spp", *o.spp, 1, kMaxSpp);
+    if (o.clusters) in_range<std::size_t>(at + ".clusters", *o.clusters, 1, kMaxClusters);
+    if (o.exemplars) in_range<std::uint32_t>(at + ".exemplars", *o.exemplars, 1, kMaxExemplars);
+    if (o.sparsity) check_sparsity(at + ".sparsity", *o.sparsity);
+    if (o.epsilon && !(*o.epsilon >= 0.0 && *o.epsilon <= 1.0))
+      bad_setting(at + ".error", fmt::format("{} is out of range [0, 1]", *o.epsilon));
+  }
+}
+
 CookReport cook_scene(const CookSettings& settings, const CookProgress& progress) {
-  check(settings);
+  check_cook_settings(settings);
   const auto start = Clock::now();
-  const auto step = [&](const std::string& stage, std::size_t done, std::size_t total) {
-    if (progress && !progress(stage, done, total)) throw CookCancelled();
+  const std::string scene_file = settings.scene.string();
+  const auto step = [&](const char* stage, const std::string& item, std::size_t done, std::size_t total) {
+    if (progress && !progress({stage, item, done, total})) throw CookCancelled();
   };
   CookReport report;
 
-  step("import", 0, 1);
-  const Scene scene = import_gltf(settings.scene);
+  // ---- import ----
+  step("import", settings.scene.filename().string(), 0, 1);
+  Scene scene;
+  try {
+    ImportOptions options;
+    options.environment = settings.environment;
+    scene = import_gltf(settings.scene, options);
+  } catch (const ImportError& e) {
+    // The importer's message starts with the file name; the error carries the path as given.
+    std::string what = e.what();
+    const std::string prefix = settings.scene.filename().string() + ": ";
+    if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+    throw CookError(CookErrorKind::invalid_input, scene_file, "", what);
+  }
   for (const ImportWarning& w : scene.warnings) report.warnings.push_back(w.message);
+  report.dependencies = scene.files;
+  if (!settings.config_file.empty()) report.dependencies.push_back(fs::absolute(settings.config_file));
   report.import_seconds = seconds_since(start);
-  step("import", 1, 1);
+  step("import", settings.scene.filename().string(), 1, 1);
 
-  step("place", 0, 1);
+  // ---- place ----
+  auto phase = Clock::now();
+  std::set<std::string> names;
+  for (const Mesh& m : scene.meshes) names.insert(m.name);
+  PlacementOptions placement = settings.placement;
+  for (const auto& [name, o] : settings.objects) {
+    if (!names.count(name)) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + ("'" + n + "'");
+      throw CookError(CookErrorKind::invalid_arguments,
+                      settings.config_file.empty() ? scene_file : settings.config_file.string(), "objects." + name,
+                      fmt::format("no object of that name in the scene (objects: {})", known.empty() ? "none" : known));
+    }
+    if (o.resolution) placement.resolution_overrides[name] = *o.resolution;
+  }
+  step("place", "", 0, 1);
   PlacementReport placement_report;
-  const std::vector<ObjectSamples> objects = place_samples(scene, settings.placement, &placement_report);
-  step("place", 1, 1);
+  std::vector<ObjectSamples> placed;
+  try {
+    placed = place_samples(scene, placement, &placement_report);
+  } catch (const std::invalid_argument& e) {
+    throw CookError(CookErrorKind::invalid_input, scene_file, "placement", e.what());
+  }
+  report.place_seconds = seconds_since(phase);
+  step("place", "", 1, 1);
 
+  std::vector<ObjectWork> work;
+  for (std::size_t o = 0; o < placed.size(); ++o) {
+    CookObjectReport r;
+    r.name = placed[o].name;
+    r.placement = placement_report.objects[o].reason;
+    r.resolution = placement_report.objects[o].width;
+    r.hrdfs = placed[o].points.size();
+    report.objects.push_back(r);
+    ObjectWork w;
+    w.settings = object_settings(settings, placed[o].name);
+    w.samples = std::move(placed[o]);
+    work.push_back(std::move(w));
+  }
+
+  // ---- bake, through the RawSlf cache ----
+  phase = Clock::now();
   const EmbreeScene geometry(scene);
   const Lights lights(geometry);
-  BakeParams bake = settings.bake;
-  bake.seed = settings.seed;
-  bake.threads = settings.threads;
-
-  std::vector<SlfAsset> assets(settings.methods.size());
-  for (std::size_t o = 0; o < objects.size(); ++o) {
-    const ObjectSamples& samples = objects[o];
-    CookObjectReport object;
-    object.name = samples.name;
-    object.placement = placement_report.objects[o].reason;
-    object.hrdfs = samples.points.size();
-    if (samples.points.empty()) {
-      report.objects.push_back(object);
-      continue;
-    }
-    const auto bake_start = Clock::now();
-    RawSlf raw;
-    bool hit = false;
-    RawSlfCacheKey key{};
-    if (!settings.cache_dir.empty()) {
-      key = raw_slf_cache_key(scene, samples, bake);
-      RawSlfCacheLoad cached = load_raw_slf(settings.cache_dir, key);
-      if (cached.slf) {
-        raw = std::move(*cached.slf);
-        hit = true;
+  const bool cached = !settings.cache_dir.empty();
+  std::size_t bake_total = 0;
+  std::vector<std::size_t> to_bake;
+  for (std::size_t o = 0; o < work.size(); ++o) {
+    ObjectWork& w = work[o];
+    if (w.samples.points.empty()) continue;
+    w.raw_key = raw_slf_cache_key(scene, w.samples, w.settings.bake);
+    if (cached) {
+      if (RawSlfCacheLoad hit = load_raw_slf(settings.cache_dir, w.raw_key); hit.slf) {
+        w.raw = std::move(*hit.slf);
+        w.baked = true;
+        report.objects[o].cache_hit = true;
+        continue;
       }
     }
-    if (!hit) {
-      const std::string stage = "bake " + samples.name;
-      raw = bake_slf(geometry, lights, samples, bake, [&](const BakeProgressInfo& info) {
-        return !progress || progress(stage, info.done, info.total);
+    to_bake.push_back(o);
+    bake_total += w.samples.points.size();
+  }
+  std::size_t bake_done = 0;
+  step("bake", "", 0, bake_total);
+  for (const std::size_t o : to_bake) {
+    ObjectWork& w = work[o];
+    const auto t0 = Clock::now();
+    try {
+      w.raw = bake_slf(geometry, lights, w.samples, w.settings.bake, [&](const BakeProgressInfo& info) {
+        return !progress || progress({"bake", w.samples.name, bake_done + info.done, bake_total});
       });
-      if (!settings.cache_dir.empty()) store_raw_slf(settings.cache_dir, key, raw);
+    } catch (const BakeCancelled&) {
+      throw CookCancelled();
+    } catch (const std::invalid_argument& e) {
+      throw CookError(CookErrorKind::invalid_arguments, scene_file, fmt::format("object '{}'", w.samples.name), e.what());
     }
-    object.cache_hit = hit;
-    object.bake_seconds = seconds_since(bake_start);
+    bake_done += w.samples.points.size();
+    w.baked = true;
+    ++report.bakes;
+    report.objects[o].bake_seconds = seconds_since(t0);
+    if (cached) {
+      try {
+        store_raw_slf(settings.cache_dir, w.raw_key, w.raw);
+      } catch (const std::exception& e) {
+        throw CookError(CookErrorKind::io, settings.cache_dir.string(), "RawSlf cache", e.what());
+      }
+    }
+  }
+  step("bake", "", bake_total, bake_total);
+  report.bake_seconds = seconds_since(phase);
+
+  // ---- look the encodings up, cluster what is missing, encode ----
+  struct Job {
+    std::size_t object, method;
+    SlfEncodeParams params;
+    RawSlfCacheKey key{};
+    std::optional<SlfObject> cached;
+  };
+  std::vector<Job> jobs;
+  std::vector<bool> needs_clusters(work.size(), false);
+  for (std::size_t o = 0; o < work.size(); ++o) {
+    if (!work[o].baked) continue;
+    for (std::size_t m = 0; m < settings.methods.size(); ++m) {
+      Job j{o, m, encode_params(settings, work[o].settings, settings.methods[m], work[o].raw.n), {}, std::nullopt};
+      if (m == 0 && j.params.clusters != work[o].settings.clusters)
+        report.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
+                                              work[o].samples.name, work[o].raw.n, work[o].settings.clusters,
+                                              j.params.clusters));
+      if (cached) {
+        j.key = detail::encoding_cache_key(work[o].raw_key, j.params);
+        j.cached = detail::load_encoding(settings.cache_dir, j.key, work[o].samples.name);
+      }
+      if (!j.cached && codec_for(settings.methods[m]).uses_clusters()) needs_clusters[o] = true;
+      jobs.push_back(std::move(j));
+    }
+  }
+
+  phase = Clock::now();
+  const std::size_t cluster_total = static_cast<std::size_t>(std::count(needs_clusters.begin(), needs_clusters.end(), true));
+  std::size_t cluster_done = 0;
+  step("cluster", "", 0, cluster_total);
+  for (std::size_t o = 0; o < work.size(); ++o) {
+    if (!needs_clusters[o]) continue;
+    ObjectWork& w = work[o];
+    const auto t0 = Clock::now();
+    // Clusters depend on tau, subsampling and seed only: any job of this object gives them.
+    const auto job = std::find_if(jobs.begin(), jobs.end(), [&](const Job& j) { return j.object == o; });
+    try {
+      w.clusters = cluster_slf(w.raw, job->params);
+    } catch (const std::invalid_argument& e) {
+      throw CookError(CookErrorKind::invalid_arguments, scene_file, fmt::format("object '{}'", w.samples.name), e.what());
+    }
+    w.clustered = true;
+    ++report.clusterings;
+    report.objects[o].cluster_seconds = seconds_since(t0);
+    step("cluster", w.samples.name, ++cluster_done, cluster_total);
+  }
+  if (cluster_total == 0) step("cluster", "", 0, 0);
+  report.cluster_seconds = seconds_since(phase);
+
+  phase = Clock::now();
+  std::vector<SlfAsset> assets(settings.methods.size());
+  std::vector<std::vector<std::uint32_t>> asset_object(settings.methods.size(),
+                                                       std::vector<std::uint32_t>(work.size(), 0));
+  step("encode", "", 0, jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    Job& j = jobs[i];
+    ObjectWork& w = work[j.object];
+    const Method method = settings.methods[j.method];
+    const std::string item = fmt::format("{} {}", w.samples.name, method_name(method));
+    CookObjectReport::Encoding enc;
+    enc.method = method;
+    enc.clusters = j.params.clusters;
+    enc.exemplars = w.settings.exemplars;
+    enc.sparsity = w.settings.sparsity;
+    enc.epsilon = method == Method::ceob ? w.settings.epsilon : 0.0;
+    enc.raw_bytes = raw_bytes_fp16(w.raw);
 
     Placement where;
-    where.kind = samples.kind;
-    where.width = static_cast<std::uint32_t>(samples.width);
-    where.height = static_cast<std::uint32_t>(samples.height);
-    where.uv_set = static_cast<std::uint32_t>(samples.uv_set);
-    if (samples.kind == PlacementKind::vertex) where.vertex_count = samples.lookup.size();
-    for (std::size_t m = 0; m < settings.methods.size(); ++m) {
-      step(fmt::format("encode {} {}", samples.name, method_name(settings.methods[m])), 0, 1);
-      SlfEncodeParams params = encode_params(settings, settings.methods[m]);
-      params.clusters = clusters_for(settings, raw.n);
-      if (params.clusters != settings.clusters && m == 0)
-        report.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
-                                              samples.name, raw.n, settings.clusters, params.clusters));
+    where.kind = w.samples.kind;
+    where.width = static_cast<std::uint32_t>(w.samples.width);
+    where.height = static_cast<std::uint32_t>(w.samples.height);
+    where.uv_set = static_cast<std::uint32_t>(w.samples.uv_set);
+    if (w.samples.kind == PlacementKind::vertex) where.vertex_count = w.samples.lookup.size();
+    const BakeInfo bake_info{.m1 = static_cast<std::uint32_t>(w.settings.bake.m1),
+                             .m2 = static_cast<std::uint32_t>(w.settings.bake.m2),
+                             .spp = static_cast<std::uint32_t>(w.settings.bake.incident_samples),
+                             .seed = w.settings.bake.seed,
+                             .peak = w.raw.peak};
+    SlfObject object;
+    if (j.cached) {
+      object = std::move(*j.cached);
+      object.placement = where;
+      object.bake = bake_info;
+      enc.cache_hit = true;
+    } else {
       EncodedSlf encoded;
       try {
-        encoded = encode_slf(raw, params);
+        encoded = encode_slf(w.raw, j.params, w.clusters);
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(fmt::format("object '{}': {}", samples.name, e.what()));
+        throw CookError(CookErrorKind::invalid_arguments, scene_file, fmt::format("object '{}'", w.samples.name), e.what());
       }
-      CookObjectReport::Encoding enc;
-      enc.method = settings.methods[m];
-      enc.planes = encoded.metrics;
-      enc.rgb = encoded.rgb;
-      enc.bytes = encoded.bytes;
-      enc.raw_bytes = raw_bytes_fp16(raw);
+      ++report.encodes;
       enc.seconds = encoded.seconds;
-      object.encodings.push_back(enc);
-      assets[m].objects.push_back(make_slf_object(
-          samples.name, encoded, params, where,
-          {.m1 = static_cast<std::uint32_t>(bake.m1), .m2 = static_cast<std::uint32_t>(bake.m2),
-           .spp = static_cast<std::uint32_t>(bake.incident_samples), .seed = bake.seed, .peak = raw.peak}));
-      step(fmt::format("encode {} {}", samples.name, method_name(settings.methods[m])), 1, 1);
+      object = make_slf_object(w.samples.name, encoded, j.params, where, bake_info);
+      if (cached) {
+        try {
+          detail::store_encoding(settings.cache_dir, j.key, object);
+        } catch (const std::exception& e) {
+          throw CookError(CookErrorKind::io, settings.cache_dir.string(), "encoding cache", e.what());
+        }
+      }
     }
-    report.objects.push_back(std::move(object));
+    std::array<EncodedPlane, 3> planes;
+    for (int p = 0; p < 3; ++p) {
+      enc.planes[p] = metrics_of(object.planes[p].metrics);
+      enc.bytes[p] = object.planes[p].metrics.bytes;
+      planes[p] = object.planes[p].encoded;
+    }
+    enc.rgb = metrics_of(object.rgb);
+    enc.lod = measure_lod_levels(w.raw, planes, settings.lod_levels);
+    report.objects[j.object].encodings.push_back(std::move(enc));
+    asset_object[j.method][j.object] = static_cast<std::uint32_t>(assets[j.method].objects.size());
+    assets[j.method].objects.push_back(std::move(object));
+    step("encode", item, i + 1, jobs.size());
   }
+  report.encode_seconds = seconds_since(phase);
 
-  // Everything encoded: now write, each file atomically.
-  step("write", 0, assets.size());
+  // ---- write: stage every output, then commit them all ----
+  phase = Clock::now();
   std::error_code ec;
-  std::filesystem::create_directories(settings.output_dir, ec);
-  if (ec) throw std::runtime_error(fmt::format("{}: cannot create: {}", settings.output_dir.string(), ec.message()));
+  fs::create_directories(settings.output_dir, ec);
+  if (ec) throw CookError(CookErrorKind::io, settings.output_dir.string(), "", "cannot create the folder: " + ec.message());
   const std::string stem = settings.scene.stem().string();
+  std::vector<StagedFile> staged;
+  const std::size_t files = assets.size() * (settings.write_gltf ? 2 : 1);
+  std::size_t written = 0;
+  step("write", "", 0, files);
+  std::vector<bool> in_asset(work.size());
+  for (std::size_t o = 0; o < work.size(); ++o) in_asset[o] = work[o].baked;
   for (std::size_t m = 0; m < assets.size(); ++m) {
-    const std::string name = settings.methods.size() == 1
-                                 ? stem + ".slf"
-                                 : fmt::format("{}.{}.slf", stem, method_name(settings.methods[m]));
-    const std::filesystem::path path = settings.output_dir / name;
-    write_slf(path, assets[m]);
-    report.outputs.push_back(path);
-    step("write", m + 1, assets.size());
+    const std::string base =
+        settings.methods.size() == 1 ? stem : fmt::format("{}.{}", stem, method_name(settings.methods[m]));
+    const fs::path slf_path = settings.output_dir / (base + ".slf");
+    try {
+      const std::vector<std::byte> bytes = serialize_slf(assets[m]);
+      staged.emplace_back(slf_path, bytes);
+    } catch (const std::invalid_argument& e) {
+      throw CookError(CookErrorKind::internal, slf_path.string(), "", e.what());
+    } catch (const std::runtime_error& e) {
+      throw CookError(CookErrorKind::io, slf_path.string(), "", e.what());
+    }
+    step("write", slf_path.filename().string(), ++written, files);
+    if (!settings.write_gltf) continue;
+    const fs::path gltf_path = settings.output_dir / cooked_gltf_name(scene, base);
+    try {
+      CookedGltfInput input{&scene, in_asset, asset_object[m], slf_path.filename().string(), settings.methods[m],
+                            settings.lod_levels};
+      for (StagedFile& f : stage_cooked_gltf(input, gltf_path)) {
+        // Several methods share the scene's buffers and images: copy each once.
+        const bool again = std::any_of(staged.begin(), staged.end(), [&](const StagedFile& g) { return g.target() == f.target(); });
+        if (!again) staged.push_back(std::move(f));
+      }
+    } catch (const std::invalid_argument& e) {
+      throw CookError(CookErrorKind::invalid_arguments, gltf_path.string(), "", e.what());
+    } catch (const std::exception& e) {
+      throw CookError(CookErrorKind::io, gltf_path.string(), "", e.what());
+    }
+    step("write", gltf_path.filename().string(), ++written, files);
   }
+  for (StagedFile& f : staged) {
+    try {
+      f.commit();
+    } catch (const std::exception& e) {
+      throw CookError(CookErrorKind::io, f.target().string(), "", e.what());
+    }
+    report.outputs.push_back(f.target());
+  }
+  report.write_seconds = seconds_since(phase);
   report.total_seconds = seconds_since(start);
   return report;
 }
 
+namespace {
+
+// ordered: the report reads in the order the fields are written.
+using report_json = nlohmann::ordered_json;
+
+report_json metrics_json(const PlaneMetrics& m) {
+  return {{"psnr_eq5", finite_or_max(m.psnr_eq5)}, {"psnr", finite_or_max(m.psnr)}, {"rmse", m.rmse}};
+}
+
+} // namespace
+
 std::string cook_report_json(const CookReport& report) {
-  using nlohmann::json;
+  using json = report_json;
   json j;
-  j["import_seconds"] = report.import_seconds;
-  j["total_seconds"] = report.total_seconds;
+  j["seconds"] = {{"import", report.import_seconds}, {"place", report.place_seconds}, {"bake", report.bake_seconds},
+                  {"cluster", report.cluster_seconds}, {"encode", report.encode_seconds},
+                  {"write", report.write_seconds}, {"total", report.total_seconds}};
+  j["work"] = {{"bakes", report.bakes}, {"clusterings", report.clusterings}, {"encodes", report.encodes}};
   j["warnings"] = report.warnings;
+  j["outputs"] = json::array();
   for (const auto& p : report.outputs) j["outputs"].push_back(p.string());
+  j["dependencies"] = json::array();
+  for (const auto& p : report.dependencies) j["dependencies"].push_back(p.string());
+  j["objects"] = json::array();
+  static constexpr const char* names[3] = {"Y", "Cb", "Cr"};
   for (const CookObjectReport& o : report.objects) {
-    json jo{{"name", o.name}, {"placement", o.placement}, {"hrdfs", o.hrdfs}, {"cache_hit", o.cache_hit},
-            {"bake_seconds", o.bake_seconds}};
+    json jo{{"name", o.name},           {"placement", o.placement},       {"resolution", o.resolution},
+            {"hrdfs", o.hrdfs},         {"bake_cache_hit", o.cache_hit},  {"bake_seconds", o.bake_seconds},
+            {"cluster_seconds", o.cluster_seconds}};
+    jo["encodings"] = json::array();
     for (const auto& e : o.encodings) {
-      json je{{"method", std::string(method_name(e.method))}, {"raw_bytes", e.raw_bytes}, {"seconds", e.seconds}};
-      static constexpr const char* names[3] = {"Y", "Cb", "Cr"};
-      for (int p = 0; p < 3; ++p)
-        je["planes"][names[p]] = {{"bytes", e.bytes[p]},
-                                  {"psnr_eq5", finite_or_max(e.planes[p].psnr_eq5)},
-                                  {"psnr", finite_or_max(e.planes[p].psnr)},
-                                  {"rmse", e.planes[p].rmse}};
-      je["rgb"] = {{"psnr_eq5", finite_or_max(e.rgb.psnr_eq5)}, {"psnr", finite_or_max(e.rgb.psnr)}};
+      json je{{"method", std::string(method_name(e.method))},
+              {"clusters", e.clusters},
+              {"exemplars", e.exemplars},
+              {"sparsity", e.sparsity},
+              {"error", e.epsilon},
+              {"raw_bytes", e.raw_bytes},
+              {"bytes", e.total_bytes()},
+              {"ratio", static_cast<double>(e.raw_bytes) / static_cast<double>(std::max<std::size_t>(e.total_bytes(), 1))},
+              {"cache_hit", e.cache_hit},
+              {"encode_seconds", e.seconds}};
+      for (int p = 0; p < 3; ++p) {
+        json jp = metrics_json(e.planes[p]);
+        jp["bytes"] = e.bytes[p];
+        je["planes"][names[p]] = jp;
+      }
+      je["rgb"] = metrics_json(e.rgb);
+      je["lod"] = json::array();
+      for (const LodLevelMetrics& l : e.lod)
+        je["lod"].push_back({{"level", l.level},
+                             {"coefficients", l.coefficients},
+                             {"psnr_eq5_y", finite_or_max(l.planes[0].psnr_eq5)},
+                             {"psnr_eq5_rgb", finite_or_max(l.rgb.psnr_eq5)}});
       jo["encodings"].push_back(je);
     }
     j["objects"].push_back(jo);
   }
   return j.dump(2);
+}
+
+std::string make_depfile(const fs::path& target, const std::vector<fs::path>& dependencies) {
+  // Make's escaping, as GCC writes it: a space becomes "\ ", '$' becomes "$$", '#' "\#".
+  const auto escape = [](const std::string& s) {
+    std::string out;
+    for (const char c : s) {
+      if (c == ' ') out += "\\ ";
+      else if (c == '$') out += "$$";
+      else if (c == '#') out += "\\#";
+      else out += c;
+    }
+    return out;
+  };
+  std::string out = escape(target.string()) + ":";
+  for (const fs::path& d : dependencies) out += " \\\n  " + escape(d.string());
+  return out + "\n";
 }
 
 } // namespace slf::cook

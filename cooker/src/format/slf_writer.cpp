@@ -5,18 +5,15 @@
 #include "slf/cook/slf_writer.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <fmt/format.h>
 #include <zstd.h>
 
+#include "slf/cook/staged_file.h"
 #include "slf/slf_format.h"
 
 namespace slf::cook {
@@ -275,51 +272,7 @@ std::vector<std::byte> serialize_slf(const SlfAsset& asset, const SlfWriteOption
 
 void write_slf(const std::filesystem::path& path, const SlfAsset& asset, const SlfWriteOptions& options) {
   const std::vector<std::byte> bytes = serialize_slf(asset, options);
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  // Same folder, so the rename is atomic; a unique name, so concurrent writers do not collide.
-  std::string name = ".";
-  name.append(path.filename().string()).append(".tmp-XXXXXX");
-  std::string temp = (dir / name).string();
-  auto fail = [&](const std::string& what, int err) {
-    throw std::runtime_error(fmt::format("{}: {}: {}", path.string(), what, std::strerror(err)));
-  };
-  const int fd = ::mkostemp(temp.data(), O_CLOEXEC);
-  if (fd < 0) fail("cannot create a temporary file in " + dir.string(), errno);
-  auto abandon = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(temp.c_str());
-    fail(what, err);
-  };
-  if (::fchmod(fd, 0644) != 0) abandon("cannot set permissions");
-  const auto* p = reinterpret_cast<const char*>(bytes.data());
-  std::size_t left = bytes.size();
-  while (left > 0) {
-    const ssize_t w = ::write(fd, p, left);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      abandon("cannot write");
-    }
-    p += w;
-    left -= static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0) abandon("cannot sync");
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(temp.c_str());
-    fail("cannot close", err);
-  }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(temp.c_str());
-    fail("cannot rename the temporary file into place", err);
-  }
-  // Make the rename itself durable; the data is already synced, so a failure here is not an
-  // error of the write.
-  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  write_file_atomically(path, bytes);
 }
 
 SlfObject make_slf_object(std::string name, const EncodedSlf& encoded, const SlfEncodeParams& params,

@@ -171,32 +171,6 @@ bool drop_draco_indices(json& doc) {
   return changed;
 }
 
-void put_u32(std::vector<unsigned char>& out, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) out.push_back(static_cast<unsigned char>(v >> (8 * k)));
-}
-
-// A GLB container around `text` and `bin` (GLB 2.0 layout, JSON padded with spaces).
-std::vector<unsigned char> make_glb(const std::string& text, std::span<const unsigned char> bin) {
-  std::string json_chunk = text;
-  while (json_chunk.size() % 4 != 0) json_chunk += ' ';
-  const std::size_t total = 12 + 8 + json_chunk.size() + (bin.empty() ? 0 : 8 + bin.size());
-  if (total > 0xFFFFFFFFu) throw std::runtime_error("GLB over 4 GiB");
-  std::vector<unsigned char> out;
-  out.reserve(total);
-  out.insert(out.end(), {'g', 'l', 'T', 'F'});
-  put_u32(out, 2);
-  put_u32(out, static_cast<std::uint32_t>(total));
-  put_u32(out, static_cast<std::uint32_t>(json_chunk.size()));
-  put_u32(out, 0x4E4F534Au);
-  out.insert(out.end(), json_chunk.begin(), json_chunk.end());
-  if (!bin.empty()) {
-    put_u32(out, static_cast<std::uint32_t>(bin.size()));
-    put_u32(out, 0x004E4942u);
-    out.insert(out.end(), bin.begin(), bin.end());
-  }
-  return out;
-}
-
 } // namespace
 
 bool extension_supported(const std::string& name) {

@@ -101,6 +101,7 @@ public:
     traverse();
     finish_lights();
     scene_.stats.meshes = scene_.meshes.size();
+    scene_.files = budget_.files();
     return std::move(scene_);
   }
 

@@ -133,7 +133,36 @@ std::vector<unsigned char> FileBudget::read(const fs::path& path) {
   if (static_cast<std::uintmax_t>(in.gcount()) != size)
     throw std::runtime_error(fmt::format("'{}' shrank while being read ({} of {} bytes)", path.string(), in.gcount(), size));
   total_ += size;
+  files_.push_back(path);
   return bytes;
+}
+
+namespace {
+void put_u32(std::vector<unsigned char>& out, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) out.push_back(static_cast<unsigned char>(v >> (8 * k)));
+}
+
+} // namespace
+
+std::vector<unsigned char> make_glb(const std::string& text, std::span<const unsigned char> bin) {
+  std::string json_chunk = text;
+  while (json_chunk.size() % 4 != 0) json_chunk += ' ';
+  const std::size_t total = 12 + 8 + json_chunk.size() + (bin.empty() ? 0 : 8 + bin.size());
+  if (total > 0xFFFFFFFFu) throw std::runtime_error("GLB over 4 GiB");
+  std::vector<unsigned char> out;
+  out.reserve(total);
+  out.insert(out.end(), {'g', 'l', 'T', 'F'});
+  put_u32(out, 2);
+  put_u32(out, static_cast<std::uint32_t>(total));
+  put_u32(out, static_cast<std::uint32_t>(json_chunk.size()));
+  put_u32(out, 0x4E4F534Au);
+  out.insert(out.end(), json_chunk.begin(), json_chunk.end());
+  if (!bin.empty()) {
+    put_u32(out, static_cast<std::uint32_t>(bin.size()));
+    put_u32(out, 0x004E4942u);
+    out.insert(out.end(), bin.begin(), bin.end());
+  }
+  return out;
 }
 
 bool is_glb(std::span<const unsigned char> bytes) {

@@ -42,8 +42,11 @@ public:
   std::vector<unsigned char> read(const std::filesystem::path& path);
 
   std::uint64_t total() const { return total_; }
+  // Every file read so far, in order (the scene's dependencies, for depfiles).
+  const std::vector<std::filesystem::path>& files() const { return files_; }
 
 private:
+  std::vector<std::filesystem::path> files_;
   std::uint64_t max_file_;
   std::uint64_t max_total_;
   std::uint64_t total_ = 0;
@@ -54,6 +57,11 @@ struct GlbChunks {
   std::span<const unsigned char> json;
   std::span<const unsigned char> bin; // empty when the file has no BIN chunk
 };
+
+// A GLB 2.0 container around the JSON `text` (padded with spaces to 4 bytes) and `bin` (no
+// BIN chunk when empty; its length must already be a multiple of 4, as parse_glb's is).
+// Throws std::runtime_error beyond 4 GiB.
+std::vector<unsigned char> make_glb(const std::string& text, std::span<const unsigned char> bin);
 
 // True when `bytes` starts with the GLB magic "glTF".
 bool is_glb(std::span<const unsigned char> bytes);

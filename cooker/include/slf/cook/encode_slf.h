@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "slf/cook/encode_plane.h"
 #include "slf/cook/metrics.h"
@@ -35,9 +37,23 @@ struct EncodedSlf {
   std::size_t total_bytes() const { return bytes[0] + bytes[1] + bytes[2]; }
 };
 
-// Clusters and encodes every plane of `slf`; each plane's CodecParams::peak is set from
-// slf.peak. Throws std::invalid_argument for bad parameters (naming the plane).
+// Cluster ids per plane (Y, Cb, Cr): K-Means++ under L1 of each plane as it is encoded (at
+// half angular resolution where subsampled). They depend on params.clusters, the plane's
+// subsampling and options.seed, not on the method, so a cook clusters an object once and
+// encodes it with every method from the same ids.
+using SlfClusters = std::array<std::vector<std::uint32_t>, 3>;
+SlfClusters cluster_slf(const RawSlf& slf, const SlfEncodeParams& params);
+
+// Encodes every plane of `slf` from `clusters` (cluster_slf's, for the same params; ignored by
+// codecs that do not cluster); each plane's CodecParams::peak is set from slf.peak. Throws
+// std::invalid_argument for bad parameters (naming the plane).
+EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params, const SlfClusters& clusters);
+// cluster_slf, then encode_slf (EncodedSlf::seconds counts both).
 EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params);
+
+// The object as linear RGB: the three reference planes of `slf` against three decoded planes
+// of the same shape (Eq. 5 with slf.peak; docs/metrics.md).
+PlaneMetrics compare_rgb(const RawSlf& slf, const std::array<HrdfPlane, 3>& decoded);
 
 // Uncompressed size of the planes at fp16, for compression ratios.
 std::size_t raw_bytes_fp16(const RawSlf& slf);

@@ -238,6 +238,9 @@ struct ImportStats {
 
 struct Scene {
   std::filesystem::path source;   // the file imported
+  // Every file the import read, canonical: the scene file, then its buffers and images (each
+  // once, in reading order). What a build system's depfile lists.
+  std::vector<std::filesystem::path> files;
   std::vector<Mesh> meshes;
   // Materials in glTF order, then (if any primitive needs it) the default material last.
   std::vector<Material> materials;

@@ -1,0 +1,232 @@
+#include "slf/cook/cook_config.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "slf/cook/codec_registry.h"
+
+namespace slf::cook {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;
+
+// Reads one config object, key by key, knowing its path for messages; every key it does not
+// consume is reported as unknown.
+class Reader {
+public:
+  Reader(const json& object, std::string path, const fs::path& file) : object_(object), path_(std::move(path)), file_(file) {
+    if (!object_.is_object()) fail(path_, "must be a JSON object");
+  }
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw CookError(CookErrorKind::invalid_arguments, file_.string(), where.empty() ? "(top level)" : where, what);
+  }
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  const json* find(const std::string& key) {
+    seen_.push_back(key);
+    const auto it = object_.find(key);
+    return it == object_.end() ? nullptr : &*it;
+  }
+
+  template <class T>
+  std::optional<T> integer(const std::string& key, long long lo, long long hi) {
+    const json* v = find(key);
+    if (!v) return std::nullopt;
+    return integer_value<T>(*v, key_path(key), lo, hi);
+  }
+  template <class T>
+  T integer_value(const json& v, const std::string& where, long long lo, long long hi) const {
+    if (!v.is_number_integer() && !v.is_number_unsigned()) fail(where, fmt::format("must be an integer, not {}", v.dump()));
+    // Compare in the widest type: a huge unsigned must not wrap into range.
+    if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+      fail(where, fmt::format("{} is out of range [{}, {}]", v.dump(), lo, hi));
+    const long long x = v.get<long long>();
+    if (x < lo || x > hi) fail(where, fmt::format("{} is out of range [{}, {}]", x, lo, hi));
+    return static_cast<T>(x);
+  }
+  std::optional<double> number(const std::string& key, double lo, double hi) {
+    const json* v = find(key);
+    if (!v) return std::nullopt;
+    if (!v->is_number()) fail(key_path(key), fmt::format("must be a number, not {}", v->dump()));
+    const double x = v->get<double>();
+    if (!(x >= lo && x <= hi)) fail(key_path(key), fmt::format("{} is out of range [{}, {}]", x, lo, hi));
+    return x;
+  }
+  std::optional<bool> boolean(const std::string& key) {
+    const json* v = find(key);
+    if (!v) return std::nullopt;
+    if (!v->is_boolean()) fail(key_path(key), fmt::format("must be true or false, not {}", v->dump()));
+    return v->get<bool>();
+  }
+  std::optional<std::string> string(const std::string& key) {
+    const json* v = find(key);
+    if (!v) return std::nullopt;
+    if (!v->is_string()) fail(key_path(key), fmt::format("must be a string, not {}", v->dump()));
+    return v->get<std::string>();
+  }
+  std::optional<fs::path> path(const std::string& key) {
+    const auto s = string(key);
+    if (!s) return std::nullopt;
+    if (s->empty()) fail(key_path(key), "must not be empty");
+    const fs::path p(*s);
+    return p.is_absolute() ? p : file_.parent_path() / p;
+  }
+  // t per plane: [tY, tCb, tCr], or one number for all three.
+  std::optional<std::array<std::uint32_t, 3>> sparsity(const std::string& key) {
+    const json* v = find(key);
+    if (!v) return std::nullopt;
+    std::array<std::uint32_t, 3> t{};
+    if (v->is_array()) {
+      if (v->size() != 3) fail(key_path(key), fmt::format("needs 3 values (Y, Cb, Cr), has {}", v->size()));
+      for (std::size_t p = 0; p < 3; ++p)
+        t[p] = integer_value<std::uint32_t>((*v)[p], fmt::format("{}[{}]", key_path(key), p), 1, kMaxSparsity);
+    } else {
+      t.fill(integer_value<std::uint32_t>(*v, key_path(key), 1, kMaxSparsity));
+    }
+    return t;
+  }
+
+  // After every known key was read: anything else is a typo the user wants to hear about.
+  void reject_unknown() const {
+    for (const auto& [key, value] : object_.items())
+      if (std::find(seen_.begin(), seen_.end(), key) == seen_.end()) {
+        std::string known;
+        for (const std::string& k : seen_) known += (known.empty() ? "" : ", ") + k;
+        fail(key_path(key), fmt::format("unknown key (known here: {})", known));
+      }
+  }
+
+private:
+  const json& object_;
+  std::string path_;
+  const fs::path& file_;
+  std::vector<std::string> seen_;
+};
+
+ObjectOverrides read_object(Reader& r) {
+  ObjectOverrides o;
+  o.resolution = r.integer<int>("resolution", kMinPlacementResolution, kMaxPlacementResolution);
+  o.spp = r.integer<int>("spp", 1, kMaxSpp);
+  o.clusters = r.integer<std::size_t>("clusters", 1, static_cast<long long>(kMaxClusters));
+  o.exemplars = r.integer<std::uint32_t>("exemplars", 1, kMaxExemplars);
+  o.sparsity = r.sparsity("sparsity");
+  o.epsilon = r.number("error", 0.0, 1.0);
+  r.reject_unknown();
+  return o;
+}
+
+} // namespace
+
+std::optional<std::pair<int, int>> parse_angular(std::string_view text) {
+  const std::size_t x = text.find('x');
+  if (x == std::string_view::npos) return std::nullopt;
+  int m1 = 0, m2 = 0;
+  const auto a = std::from_chars(text.data(), text.data() + x, m1);
+  const auto b = std::from_chars(text.data() + x + 1, text.data() + text.size(), m2);
+  if (a.ec != std::errc() || a.ptr != text.data() + x || b.ec != std::errc() || b.ptr != text.data() + text.size())
+    return std::nullopt;
+  if (m1 < 1 || m2 < 1 || m1 > kMaxAngular || m2 > kMaxAngular) return std::nullopt;
+  return std::pair{m1, m2};
+}
+
+void apply_cook_config(std::string_view json_text, const fs::path& file, CookSettings& s, CookCliConfig* cli) {
+  json doc;
+  try {
+    doc = json::parse(json_text.begin(), json_text.end());
+  } catch (const json::parse_error& e) {
+    // nlohmann's message carries the line and column.
+    throw CookError(CookErrorKind::invalid_arguments, file.string(), fmt::format("byte {}", e.byte), "invalid JSON: " + std::string(e.what()));
+  }
+  Reader r(doc, "", file);
+  s.config_file = file;
+
+  if (const json* m = r.find("method")) {
+    std::vector<json> names = m->is_array() ? std::vector<json>(m->begin(), m->end()) : std::vector<json>{*m};
+    if (names.empty()) r.fail("method", "names no method");
+    s.methods.clear();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const std::string where = m->is_array() ? fmt::format("method[{}]", i) : "method";
+      if (!names[i].is_string()) r.fail(where, fmt::format("must be a method name, not {}", names[i].dump()));
+      const Codec* c = find_codec(names[i].get<std::string>());
+      if (!c) r.fail(where, fmt::format("unknown method '{}' (ceob, cpca, sh, ksvd)", names[i].get<std::string>()));
+      if (std::find(s.methods.begin(), s.methods.end(), c->method()) != s.methods.end())
+        r.fail(where, fmt::format("method '{}' is listed twice", names[i].get<std::string>()));
+      s.methods.push_back(c->method());
+    }
+  }
+  if (auto v = r.integer<std::size_t>("clusters", 1, static_cast<long long>(kMaxClusters))) s.clusters = *v;
+  if (auto v = r.integer<std::uint32_t>("exemplars", 1, kMaxExemplars)) s.exemplars = *v;
+  if (auto v = r.sparsity("sparsity")) s.sparsity = *v;
+  if (auto v = r.number("error", 0.0, 1.0)) s.epsilon = *v;
+  if (auto v = r.string("angular")) {
+    const auto a = parse_angular(*v);
+    if (!a) r.fail("angular", fmt::format("'{}' is not m1xm2 with 1..{} each", *v, kMaxAngular));
+    s.bake.m1 = a->first;
+    s.bake.m2 = a->second;
+  }
+  if (auto v = r.integer<int>("resolution", kMinPlacementResolution, kMaxPlacementResolution)) s.placement.resolution = *v;
+  if (auto v = r.integer<int>("spp", 1, kMaxSpp)) s.bake.incident_samples = *v;
+  if (auto v = r.integer<int>("lod_levels", 1, kMaxLodLevels)) s.lod_levels = *v;
+  if (auto v = r.boolean("chroma_subsample")) s.chroma_subsample = *v;
+  if (auto v = r.string("placement")) {
+    if (*v == "auto") s.placement.mode = PlacementMode::automatic;
+    else if (*v == "texel") s.placement.mode = PlacementMode::texel;
+    else if (*v == "vertex") s.placement.mode = PlacementMode::vertex;
+    else r.fail("placement", fmt::format("'{}' is not auto, texel or vertex", *v));
+  }
+  if (const json* e = r.find("environment")) {
+    ImportOptions::EnvironmentOverride env;
+    if (e->is_array() && e->size() == 3 && std::all_of(e->begin(), e->end(), [](const json& c) { return c.is_number(); })) {
+      glm::vec3 c((*e)[0].get<float>(), (*e)[1].get<float>(), (*e)[2].get<float>());
+      for (int k = 0; k < 3; ++k)
+        if (!(std::isfinite(c[k]) && c[k] >= 0.0f)) r.fail("environment", "colour components must be finite and >= 0");
+      env.color = c;
+    } else if (e->is_string() && !e->get<std::string>().empty()) {
+      const fs::path p(e->get<std::string>());
+      env.hdr_path = p.is_absolute() ? p : file.parent_path() / p;
+    } else {
+      r.fail("environment", fmt::format("must be [r, g, b] or the path of a lat-long .hdr, not {}", e->dump()));
+    }
+    s.environment = env;
+  }
+  if (auto v = r.integer<std::uint64_t>("seed", 0, std::numeric_limits<long long>::max())) s.seed = *v;
+  if (auto v = r.integer<int>("threads", 0, 1024)) s.threads = *v;
+  if (auto v = r.path("cache")) s.cache_dir = *v;
+  const auto output = r.path("output");
+  const auto report = r.path("report");
+  const auto quiet = r.boolean("quiet");
+  if (cli) *cli = {output, report, quiet};
+  if (const json* objects = r.find("objects")) {
+    Reader table(*objects, "objects", file);
+    for (const auto& [name, value] : objects->items()) {
+      table.find(name); // consumed: every name is allowed here, cook_scene checks it exists
+      Reader o(value, "objects." + name, file);
+      s.objects[name] = read_object(o);
+    }
+  }
+  r.reject_unknown();
+}
+
+void load_cook_config(const fs::path& file, CookSettings& settings, CookCliConfig* cli) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (ec) throw CookError(CookErrorKind::io, file.string(), "", "cannot read: " + ec.message());
+  if (size > kMaxConfigBytes)
+    throw CookError(CookErrorKind::invalid_arguments, file.string(), "", fmt::format("{} bytes, over the 1 MiB a config may have", size));
+  std::ifstream in(file, std::ios::binary);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  if (!in.read(text.data(), static_cast<std::streamsize>(size)))
+    throw CookError(CookErrorKind::io, file.string(), "", "cannot read");
+  apply_cook_config(text, file, settings, cli);
+}
+
+} // namespace slf::cook
