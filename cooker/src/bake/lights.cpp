@@ -222,6 +222,7 @@ std::optional<LightSample> Lights::sample(glm::vec3 p, glm::vec3 n, glm::vec3 u)
     s.distance = d * cos_t - std::sqrt(std::max(0.0f, l.radius * l.radius - d2 * sin2));
     s.radiance = l.color * (l.intensity / (kPi * l.radius * l.radius));
     s.pdf = p_sel / (2.0f * kPi * omc);
+    s.sphere = e.index;
     return s;
   }
   case Kind::Area: {
@@ -332,28 +333,46 @@ Spectrum Lights::environment(glm::vec3 wi) const {
   return env.color * Spectrum(env.rgb[at], env.rgb[at + 1], env.rgb[at + 2]);
 }
 
+namespace {
+
+// The near root t of |o + t d - c|^2 = r^2 (half-b form) for an origin outside the sphere;
+// nullopt for an origin inside (or on) it, or a miss.
+std::optional<float> sphere_near_t(const Ray& ray, glm::vec3 centre, float radius) {
+  const glm::vec3 oc = ray.origin - centre;
+  const float a = glm::dot(ray.direction, ray.direction);
+  const float b = glm::dot(oc, ray.direction);
+  const float c = glm::dot(oc, oc) - radius * radius;
+  if (!(c > 0.0f)) return std::nullopt;
+  const float disc = b * b - a * c;
+  if (!(disc >= 0.0f)) return std::nullopt;
+  return (-b - std::sqrt(disc)) / a;
+}
+
+} // namespace
+
 std::optional<Lights::SphereHit> Lights::intersect_spheres(const Ray& ray) const {
   std::optional<SphereHit> best;
   float t_best = ray.tmax;
   for (std::size_t i = 0; i < sphere_entry_.size(); ++i) {
     if (sphere_entry_[i] < 0) continue;
     const PunctualLight& l = scene_->lights[i];
-    // |o + t d - c|^2 = r^2 with the half-b form; the near root only (rays start outside).
-    const glm::vec3 oc = ray.origin - l.position;
-    const float a = glm::dot(ray.direction, ray.direction);
-    const float b = glm::dot(oc, ray.direction);
-    const float c = glm::dot(oc, oc) - l.radius * l.radius;
-    if (!(c > 0.0f)) continue;
-    const float disc = b * b - a * c;
-    if (!(disc >= 0.0f)) continue;
-    const float q = -b - std::sqrt(disc);
-    const float t = q / a;
-    if (t > ray.tmin && t < t_best) {
-      t_best = t;
-      best = SphereHit{static_cast<int>(i), t, l.color * (l.intensity / (kPi * l.radius * l.radius))};
+    const std::optional<float> t = sphere_near_t(ray, l.position, l.radius);
+    if (t && *t > ray.tmin && *t < t_best) {
+      t_best = *t;
+      best = SphereHit{static_cast<int>(i), *t, l.color * (l.intensity / (kPi * l.radius * l.radius))};
     }
   }
   return best;
+}
+
+bool Lights::spheres_occlude(const Ray& ray, int skip) const {
+  for (std::size_t i = 0; i < sphere_entry_.size(); ++i) {
+    if (sphere_entry_[i] < 0 || static_cast<int>(i) == skip) continue;
+    const PunctualLight& l = scene_->lights[i];
+    const std::optional<float> t = sphere_near_t(ray, l.position, l.radius);
+    if (t && *t > ray.tmin && *t < ray.tmax) return true;
+  }
+  return false;
 }
 
 float Lights::pdf_sphere(int light, glm::vec3 p) const {

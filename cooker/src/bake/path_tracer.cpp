@@ -93,8 +93,10 @@ Spectrum PathTracer::reflected(const SurfaceHit& first, glm::vec3 w_o, Rng& rng)
           ls && glm::dot(ls->wi, sp.geometric_normal) > 0.0f) {
         const glm::vec3 wi_local = sp.frame.to_local(ls->wi);
         const Spectrum f = sp.bsdf.eval(wo_local, wi_local);
-        if (!is_black(f) && !is_black(ls->radiance) &&
-            !geometry_->occluded(spawn_ray(hit, ls->wi, ls->distance))) {
+        const Ray shadow = spawn_ray(hit, ls->wi, ls->distance);
+        // Spherical lights are not in the Embree scene: they block shadow rays too.
+        if (!is_black(f) && !is_black(ls->radiance) && !lights_->spheres_occlude(shadow, ls->sphere) &&
+            !geometry_->occluded(shadow)) {
           const float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, sp.bsdf.pdf(wo_local, wi_local));
           L += beta * f * ls->radiance * (wi_local.z * w / ls->pdf);
         }

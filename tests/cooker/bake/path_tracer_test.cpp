@@ -127,6 +127,38 @@ TEST(BakeDirect, SphereLightOnLambertPlane) {
   }
 }
 
+TEST(BakeDirect, SphereLightShadowsAnotherLight) {
+  // Sphere light B (r = 0.5 at height 2) sits between sphere light A (r = 0.1 at height 4,
+  // 50x brighter) and the floor. From the origin A's cone (half-angle asin 0.025) lies inside
+  // B's (asin 0.25): A is hidden, L_o = rho/pi I_B / 2^2. From (2.5, 0) both are fully visible
+  // (the segment to A passes 1.06 from B's centre): L_o = rho/pi sum I cos / d^2. Breaking
+  // either the shadow test against spheres (A leaks through B: 13.5x too bright at the
+  // origin) or the MIS weight of BSDF rays that stop at B fails this.
+  const float rho = 0.5f;
+  Scene s = floor_scene(rho);
+  const auto add = [&](const char* name, glm::vec3 p, float r, float intensity) {
+    PunctualLight l;
+    l.name = name;
+    l.position = p;
+    l.radius = r;
+    l.intensity = intensity;
+    s.lights.push_back(l);
+  };
+  add("A", {0, 0, 4}, 0.1f, 50.0f);
+  add("B", {0, 0, 2}, 0.5f, 1.0f);
+  const Tracer t(s);
+  const Spectrum below(rho / kPi * 1.0f / 4.0f);
+  // A draws 50/51 of the light samples, so B is found mostly by BSDF sampling: many paths.
+  expect_relative(trace_outgoing(t, t.floor_point(0.0f, 0.0f), {0, 0, 1}, 100000, 3), below, 0.04f, "A hidden by B");
+  Spectrum side(0.0f);
+  for (const PunctualLight& l : s.lights) {
+    const glm::vec3 to = l.position - glm::vec3(2.5f, 0.0f, 0.0f);
+    const float d2 = glm::dot(to, to);
+    side += Spectrum(rho / kPi * l.intensity * (to.z / std::sqrt(d2)) / d2);
+  }
+  expect_relative(trace_outgoing(t, t.floor_point(2.5f, 0.0f), {0, 0, 1}, 20000, 4), side, 0.03f, "both visible");
+}
+
 TEST(BakeDirect, PointSpotAndDirectionalLights) {
   const float rho = 0.6f;
   Scene s = floor_scene(rho);

@@ -17,7 +17,10 @@
 // - Spherical lights: uniform radiance color * intensity / (pi r^2); sampled uniformly in the
 //   cone of directions under which the sphere is seen (Shirley et al. 1996; PBRT 4th ed.,
 //   Sec. 12.2.2). They are not part of the Embree scene: rays find them with
-//   intersect_spheres(), and they cast no shadows (shadow rays test the triangles only).
+//   intersect_spheres(), and shadow rays must ask spheres_occlude() as well as
+//   EmbreeScene::occluded(), so that a sphere light blocks light from behind it exactly where
+//   a BSDF-sampled ray would stop at it (otherwise next-event estimation and BSDF sampling
+//   would integrate different functions and their MIS combination would be biased).
 // - Area lights: a triangle chosen with probability proportional to its area, a point uniform
 //   on it; emission is one-sided (the geometric normal's side) unless the material is
 //   double-sided, and the emissive texture applies.
@@ -52,6 +55,9 @@ struct LightSample {
   // delta light the selection probability alone.
   float pdf = 0.0f;
   bool delta = false;
+  // The Scene::lights index of a sampled spherical light (skipped by spheres_occlude, which
+  // would otherwise find the target itself at grazing angles), -1 for every other light.
+  int sphere = -1;
 };
 
 class Lights {
@@ -85,6 +91,11 @@ public:
   };
   // The nearest spherical light hit in (ray.tmin, ray.tmax) from outside, or nullopt.
   std::optional<SphereHit> intersect_spheres(const Ray& ray) const;
+  // Whether a spherical light other than Scene::lights[skip] blocks the ray in
+  // (ray.tmin, ray.tmax), seen from outside (the convention of intersect_spheres: a sphere
+  // light does not exist for a point inside it). Shadow rays call this with the
+  // LightSample's `sphere`.
+  bool spheres_occlude(const Ray& ray, int skip = -1) const;
   // Density of sample(p, ...) producing a direction towards spherical light `light`.
   float pdf_sphere(int light, glm::vec3 p) const;
 
