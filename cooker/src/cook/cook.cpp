@@ -46,7 +46,7 @@ void check_sparsity(const std::string& where, const std::array<std::uint32_t, 3>
 // The settings of one object: the scene-wide ones with its overrides applied.
 struct ObjectSettings {
   std::size_t clusters;
-  std::uint32_t exemplars;
+  std::optional<std::uint32_t> exemplars;
   std::array<std::uint32_t, 3> sparsity;
   double epsilon;
   BakeParams bake;
@@ -79,7 +79,10 @@ SlfEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o, Me
     c.t = o.sparsity[plane];
     c.epsilon = method == Method::ceob ? o.epsilon : 0.0;
     // k: CEOB exemplar pairs, CPCA components (= t, coefficients per HRDF), K-SVD atoms.
-    c.k = method == Method::cpca ? o.sparsity[plane] : o.exemplars;
+    c.k = method == Method::cpca   ? o.sparsity[plane]
+          : o.exemplars            ? *o.exemplars
+          : method == Method::ksvd ? std::max(kDefaultKsvdAtoms, 2 * o.sparsity[plane])
+                                   : kDefaultCeobExemplars;
     c.storage_fp16 = true;
     p.planes[plane].subsample_2x = plane > 0 && s.chroma_subsample;
   }
@@ -120,7 +123,7 @@ void check_cook_settings(const CookSettings& s) {
       if (s.methods[i] == s.methods[j]) bad_setting("method", fmt::format("'{}' is given twice", method_name(s.methods[i])));
   if (s.output_dir.empty()) bad_setting("output", "no output folder given");
   in_range<std::size_t>("clusters", s.clusters, 1, kMaxClusters);
-  in_range<std::uint32_t>("exemplars", s.exemplars, 1, kMaxExemplars);
+  if (s.exemplars) in_range<std::uint32_t>("exemplars", *s.exemplars, 1, kMaxExemplars);
   check_sparsity("sparsity", s.sparsity);
   if (!(s.epsilon >= 0.0 && s.epsilon <= 1.0)) bad_setting("error", fmt::format("{} is out of range [0, 1]", s.epsilon));
   in_range("lod_levels", s.lod_levels, 1, kMaxLodLevels);
@@ -323,7 +326,7 @@ CookReport cook_scene(const CookSettings& settings, const CookProgress& progress
     CookObjectReport::Encoding enc;
     enc.method = method;
     enc.clusters = j.params.clusters;
-    enc.exemplars = w.settings.exemplars;
+    enc.exemplars = j.params.planes[0].codec.k;
     enc.sparsity = w.settings.sparsity;
     enc.epsilon = method == Method::ceob ? w.settings.epsilon : 0.0;
     enc.raw_bytes = raw_bytes_fp16(w.raw);

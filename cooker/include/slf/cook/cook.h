@@ -30,6 +30,8 @@ inline constexpr std::uint32_t kMaxSparsity = 65536;
 inline constexpr int kMaxAngular = 256;
 inline constexpr int kMaxSpp = 1 << 20;
 inline constexpr int kMaxLodLevels = 17; // lod_level_count(kMaxSparsity)
+inline constexpr std::uint32_t kDefaultCeobExemplars = 16;
+inline constexpr std::uint32_t kDefaultKsvdAtoms = 64; // at least; 2 t where that is more
 
 // Per-object settings that replace the scene-wide ones for one object (the config's
 // "objects" table, keyed by object name: the glTF node's name, else the mesh's). Unset fields
@@ -48,7 +50,9 @@ struct CookSettings {
   std::filesystem::path output_dir; // receives <stem>.slf and <stem>.gltf/.glb (<stem>.<method>.* for several methods)
   std::vector<Method> methods{Method::ceob};
   std::size_t clusters = 8;                           // tau, per plane
-  std::uint32_t exemplars = 16;                       // k: CEOB pairs, K-SVD atoms (CPCA: k = t)
+  // k: CEOB exemplar pairs, K-SVD atoms. Unset: CEOB 16 (the paper's), K-SVD max(64, 2 t) per
+  // plane (K-SVD needs k >= t). CPCA always uses k = t components.
+  std::optional<std::uint32_t> exemplars;
   std::array<std::uint32_t, 3> sparsity{32, 16, 16};  // t per plane (Y, Cb, Cr)
   double epsilon = 0.0;                               // CEOB error threshold (docs/codecs.md)
   bool chroma_subsample = false;                      // encode Cb, Cr at half angular resolution
@@ -99,7 +103,7 @@ struct CookObjectReport {
   struct Encoding {
     Method method = Method::ceob;
     std::size_t clusters = 0;  // tau as used (at most the HRDF count)
-    std::uint32_t exemplars = 0;
+    std::uint32_t exemplars = 0; // k of the Y plane as used
     std::array<std::uint32_t, 3> sparsity{};
     double epsilon = 0.0;
     std::array<PlaneMetrics, 3> planes;

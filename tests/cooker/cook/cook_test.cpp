@@ -1,0 +1,304 @@
+// cook_scene end to end on a small generated scene: every method's asset validates, loads and
+// decodes (CPU reference) to exactly the encoder's own reconstruction; outputs do not depend on
+// the thread count or on the caches; the caches skip exactly the work whose inputs did not
+// change (counted, not timed); the cooked glTF references the asset and keeps the input's
+// names, extras and unknown extensions; failures and cancels leave existing outputs intact.
+#include "slf/cook/cook.h"
+
+#include <algorithm>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "../import/gltf_test_util.h"
+#include "slf/cook/raw_slf_cache.h"
+#include "slf/slf_reader.h"
+
+namespace slf::cook {
+namespace {
+
+using testing::GltfBuilder;
+using testing::kUShort;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// A floor quad with UVs (texel placement), a box without UVs (vertex placement) standing on it,
+// a point light; names, extras and an unknown extension for the glTF round trip.
+fs::path write_scene(const fs::path& dir, const std::string& name = "scene") {
+  GltfBuilder b;
+  const int floor_pos = b.floats({-1, 0, -1, 1, 0, -1, 1, 0, 1, -1, 0, 1}, "VEC3", 3);
+  const int floor_nrm = b.floats({0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0}, "VEC3", 3);
+  const int floor_uv = b.floats({0, 0, 1, 0, 1, 1, 0, 1}, "VEC2", 2);
+  const int floor_idx = b.accessor(b.view(std::vector<std::uint16_t>{0, 2, 1, 0, 3, 2}), kUShort, 6, "SCALAR");
+  b.mesh_node({{"attributes", {{"POSITION", floor_pos}, {"NORMAL", floor_nrm}, {"TEXCOORD_0", floor_uv}}},
+               {"indices", floor_idx},
+               {"material", 0}},
+              {{"name", "Floor"}, {"extras", {{"tag", "keep-me"}}}});
+  // A box (8 shared vertices: smooth-ish normals generated), 0.4 m, on the floor.
+  std::vector<float> box;
+  for (int i = 0; i < 8; ++i) {
+    box.push_back((i & 1) ? 0.2f : -0.2f);
+    box.push_back((i & 2) ? 0.4f : 0.0f);
+    box.push_back((i & 4) ? 0.2f : -0.2f);
+  }
+  const std::vector<std::uint16_t> faces{0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1,
+                                         2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
+  const int box_pos = b.floats(box, "VEC3", 3);
+  const int box_idx = b.accessor(b.view(faces), kUShort, faces.size(), "SCALAR");
+  b.mesh_node({{"attributes", {{"POSITION", box_pos}}}, {"indices", box_idx}, {"material", 1}},
+              {{"name", "Box"}, {"extensions", {{"VENDOR_unknown_thing", {{"answer", 42}}}}}});
+  b.doc["meshes"][1]["name"] = "BoxMesh";
+  b.doc["materials"] = json::array({json{{"name", "Concrete"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.6, 0.6, 0.6, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}}},
+                                    json{{"name", "Gold"}, {"extras", {{"slf_conductor", "gold"}}},
+                                         {"pbrMetallicRoughness", {{"metallicFactor", 1.0}, {"roughnessFactor", 0.5}}}}});
+  b.doc["extensionsUsed"] = json::array({"KHR_lights_punctual", "VENDOR_unknown_thing"});
+  b.doc["extensions"] = {{"KHR_lights_punctual", {{"lights", json::array({json{{"type", "point"}, {"intensity", 4.0}, {"extras", {{"radius", 0.1}}}}})}}}};
+  b.doc["nodes"].push_back({{"name", "Lamp"}, {"translation", {0.3, 1.2, 0.2}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+  b.doc["scenes"][0]["nodes"].push_back(2);
+  b.doc["asset"]["extras"] = {{"author", "cook_test"}};
+  return b.write(dir, name);
+}
+
+CookSettings small_settings(const fs::path& scene, const fs::path& out) {
+  CookSettings s;
+  s.scene = scene;
+  s.output_dir = out;
+  s.clusters = 3;
+  s.exemplars = 3;
+  s.sparsity = {6, 3, 3};
+  s.lod_levels = 3;
+  s.placement.resolution = 4;
+  s.bake.m1 = 8;
+  s.bake.m2 = 4;
+  s.bake.cell_strata = 1;
+  s.bake.incident_samples = 8;
+  s.bake.max_bounces = 2;
+  s.threads = 1;
+  return s;
+}
+
+std::vector<unsigned char> bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class CookTest : public testing::TempDirTest {};
+
+TEST_F(CookTest, EveryMethodCooksAnAssetThatDecodesToTheEncodersReconstruction) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings s = small_settings(scene, dir_ / "out");
+  s.methods = {Method::ceob, Method::cpca, Method::sh, Method::ksvd};
+  s.sparsity = {3, 2, 2}; // K-SVD needs t <= k = 3
+  s.cache_dir = dir_ / "cache";
+  const CookReport report = cook_scene(s);
+  ASSERT_EQ(report.objects.size(), 2u);
+  EXPECT_EQ(report.bakes, 2u);
+  EXPECT_EQ(report.clusterings, 2u); // once per object, shared by CEOB, CPCA and K-SVD
+  EXPECT_EQ(report.encodes, 8u);
+  EXPECT_EQ(report.objects[0].name, "Floor");
+  EXPECT_EQ(report.objects[0].resolution, 4);
+  EXPECT_NE(report.objects[1].placement.find("vertex"), std::string::npos) << report.objects[1].placement;
+
+  for (std::size_t m = 0; m < s.methods.size(); ++m) {
+    const fs::path slf = dir_ / "out" / fmt::format("scene.{}.slf", method_name(s.methods[m]));
+    ASSERT_TRUE(fs::exists(slf)) << slf;
+    EXPECT_TRUE(validate_file(slf).empty()) << slf;
+    const Result<SlfAsset> asset = load_asset(slf);
+    ASSERT_TRUE(asset.ok()) << asset.error().message();
+    ASSERT_EQ(asset.value().objects.size(), 2u);
+    for (std::size_t o = 0; o < 2; ++o) {
+      const SlfObject& object = asset.value().objects[o];
+      const CookObjectReport::Encoding& enc = report.objects[o].encodings[m];
+      ASSERT_EQ(enc.method, s.methods[m]);
+      // The encoder's own reconstruction, from the same RawSlf (out of the cache) and parameters.
+      const RawSlfCacheLoad raw = load_raw_slf(s.cache_dir, raw_slf_cache_key(import_gltf(scene),
+          place_samples(import_gltf(scene), s.placement)[o], [&] { BakeParams b = s.bake; b.seed = s.seed; return b; }()));
+      ASSERT_TRUE(raw.slf) << raw.miss_reason;
+      for (int p = 0; p < 3; ++p) {
+        const EncodedPlane& loaded = object.planes[p].encoded;
+        ASSERT_EQ(validate(loaded), "");
+        const PlaneMetrics measured = compare_planes(raw.slf->planes[p], decode_plane(loaded), raw.slf->peak);
+        // Bit-exact: the file holds exactly the fp16 values the encoder measured with.
+        EXPECT_EQ(measured.rmse, enc.planes[p].rmse) << method_name(s.methods[m]) << " object " << o << " plane " << p;
+        EXPECT_EQ(object.planes[p].metrics.rmse, enc.planes[p].rmse);
+      }
+      // LOD 0 is the full encoding; coarser levels keep fewer coefficients and never do better
+      // than the full one by more than rounding (CEOB, CPCA and K-SVD prefixes are the best
+      // truncations of their own encodings; SH's are band-limited fits).
+      ASSERT_EQ(enc.lod.size(), 3u);
+      EXPECT_EQ(enc.lod[0].rgb.rmse, enc.rgb.rmse);
+      EXPECT_LE(enc.lod[1].coefficients[0], enc.lod[0].coefficients[0]);
+      if (s.methods[m] != Method::sh) {
+        EXPECT_GE(enc.lod[1].rgb.rmse, enc.lod[0].rgb.rmse * (1 - 1e-6));
+      }
+    }
+  }
+}
+
+TEST_F(CookTest, OutputIsByteIdenticalForAnyThreadCountAndWithTheCaches) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings a = small_settings(scene, dir_ / "a");
+  a.methods = {Method::ceob, Method::cpca};
+  a.threads = 1;
+  cook_scene(a);
+  CookSettings b = a;
+  b.output_dir = dir_ / "b";
+  b.threads = 2;
+  b.cache_dir = dir_ / "cache";
+  cook_scene(b);
+  CookSettings c = b;
+  c.output_dir = dir_ / "c"; // everything from the caches
+  const CookReport rc = cook_scene(c);
+  EXPECT_EQ(rc.bakes + rc.clusterings + rc.encodes, 0u);
+  for (const char* f : {"scene.ceob.slf", "scene.cpca.slf", "scene.ceob.gltf", "scene.bin"}) {
+    EXPECT_EQ(bytes_of(dir_ / "a" / f), bytes_of(dir_ / "b" / f)) << f;
+    EXPECT_EQ(bytes_of(dir_ / "a" / f), bytes_of(dir_ / "c" / f)) << f;
+  }
+}
+
+TEST_F(CookTest, CachesSkipExactlyTheWorkWhoseInputsDidNotChange) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings s = small_settings(scene, dir_ / "out");
+  s.cache_dir = dir_ / "cache";
+  const CookReport first = cook_scene(s);
+  EXPECT_EQ(first.bakes, 2u);
+  EXPECT_EQ(first.encodes, 2u);
+
+  const CookReport again = cook_scene(s); // nothing changed: no bake, no clustering, no encoding
+  EXPECT_EQ(again.bakes, 0u);
+  EXPECT_EQ(again.clusterings, 0u);
+  EXPECT_EQ(again.encodes, 0u);
+  EXPECT_TRUE(again.objects[0].cache_hit);
+  EXPECT_TRUE(again.objects[0].encodings[0].cache_hit);
+
+  CookSettings codec = s; // codec parameters only: re-encode from the cached RawSlf
+  codec.sparsity = {5, 3, 3};
+  const CookReport recode = cook_scene(codec);
+  EXPECT_EQ(recode.bakes, 0u);
+  EXPECT_EQ(recode.encodes, 2u);
+  EXPECT_EQ(recode.clusterings, 2u);
+
+  CookSettings one = s; // a per-object override touches only that object
+  one.objects["Floor"].exemplars = 2;
+  const CookReport single = cook_scene(one);
+  EXPECT_EQ(single.bakes, 0u);
+  EXPECT_EQ(single.encodes, 1u);
+
+  CookSettings bake = s; // a bake parameter: re-bake (and so re-encode) everything
+  bake.bake.incident_samples = 4;
+  const CookReport rebake = cook_scene(bake);
+  EXPECT_EQ(rebake.bakes, 2u);
+  EXPECT_EQ(rebake.encodes, 2u);
+
+  CookSettings res = s; // the floor's resolution: only the floor re-bakes
+  res.objects["Floor"].resolution = 3;
+  const CookReport floor = cook_scene(res);
+  EXPECT_EQ(floor.bakes, 1u);
+  EXPECT_EQ(floor.encodes, 1u);
+  EXPECT_EQ(floor.objects[0].resolution, 3);
+}
+
+TEST_F(CookTest, CookedGltfReferencesTheAssetAndKeepsTheInput) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings s = small_settings(scene, dir_ / "out");
+  const CookReport report = cook_scene(s);
+  const json in = json::parse(bytes_of(scene));
+  const json out = json::parse(bytes_of(dir_ / "out" / "scene.gltf"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "scene.slf"));
+  EXPECT_EQ(bytes_of(dir_ / "out" / "scene.bin"), bytes_of(dir_ / "in" / "scene.bin")); // the buffer came along
+  ASSERT_TRUE(out["extensionsUsed"].is_array());
+  EXPECT_NE(std::find(out["extensionsUsed"].begin(), out["extensionsUsed"].end(), "SLFKIT_surface_light_field"),
+            out["extensionsUsed"].end());
+  EXPECT_NE(std::find(out["extensionsUsed"].begin(), out["extensionsUsed"].end(), "VENDOR_unknown_thing"),
+            out["extensionsUsed"].end());
+  EXPECT_FALSE(out.contains("extensionsRequired")); // ordinary viewers fall back to the material
+  EXPECT_EQ(out["asset"]["extras"], in["asset"]["extras"]);
+  EXPECT_EQ(out["nodes"][0]["extras"]["tag"], "keep-me");
+  EXPECT_EQ(out["nodes"][1]["extensions"]["VENDOR_unknown_thing"]["answer"], 42);
+  EXPECT_EQ(out["meshes"][1]["name"], "BoxMesh");
+  EXPECT_EQ(out["materials"], in["materials"]);
+  for (int mesh = 0; mesh < 2; ++mesh) {
+    const json& ext = out["meshes"][mesh]["primitives"][0]["extensions"]["SLFKIT_surface_light_field"];
+    EXPECT_EQ(ext["uri"], "scene.slf");
+    EXPECT_EQ(ext["method"], "ceob");
+    EXPECT_EQ(ext["lodLevels"], 3);
+    ASSERT_EQ(ext["instances"].size(), 1u);
+    EXPECT_EQ(ext["instances"][0]["node"], mesh);
+    EXPECT_EQ(ext["instances"][0]["object"], mesh);
+    EXPECT_EQ(ext["instances"][0]["part"], 0);
+  }
+  // Apart from the extension, the document is the input's.
+  json stripped = out;
+  stripped["extensionsUsed"].erase(std::find(stripped["extensionsUsed"].begin(), stripped["extensionsUsed"].end(),
+                                             "SLFKIT_surface_light_field"));
+  for (json& mesh : stripped["meshes"]) mesh["primitives"][0].erase("extensions");
+  EXPECT_EQ(stripped, in);
+  // The depfile lists what the cook read.
+  ASSERT_GE(report.dependencies.size(), 2u);
+  EXPECT_EQ(report.dependencies[0], fs::canonical(scene));
+  EXPECT_EQ(report.dependencies[1], fs::canonical(dir_ / "in" / "scene.bin"));
+}
+
+TEST_F(CookTest, FailuresAndCancelsLeaveExistingOutputsIntact) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings s = small_settings(scene, dir_ / "out");
+  cook_scene(s);
+  const auto slf = bytes_of(dir_ / "out" / "scene.slf");
+  const auto gltf = bytes_of(dir_ / "out" / "scene.gltf");
+
+  CookSettings bad = s;
+  bad.objects["NoSuchObject"].resolution = 8;
+  try {
+    cook_scene(bad);
+    ADD_FAILURE() << "an override of a missing object was accepted";
+  } catch (const CookError& e) {
+    EXPECT_EQ(e.kind(), CookErrorKind::invalid_arguments);
+    EXPECT_EQ(e.where(), "objects.NoSuchObject");
+    EXPECT_NE(std::string(e.what()).find("'Floor'"), std::string::npos) << e.what(); // lists the real names
+  }
+  CookSettings range = s;
+  range.sparsity[1] = 0;
+  EXPECT_THROW(cook_scene(range), CookError);
+
+  // Cancel at each stage in turn, the write stage included: nothing changes, no temporaries stay.
+  CookSettings changed = s;
+  changed.sparsity = {4, 2, 2};
+  for (const char* stop : {"bake", "cluster", "encode", "write"}) {
+    EXPECT_THROW(cook_scene(changed, [&](const CookProgressInfo& p) { return !(p.stage == stop && p.done > 0); }),
+                 CookCancelled)
+        << stop;
+    EXPECT_EQ(bytes_of(dir_ / "out" / "scene.slf"), slf) << stop;
+    EXPECT_EQ(bytes_of(dir_ / "out" / "scene.gltf"), gltf) << stop;
+    for (const auto& e : fs::directory_iterator(dir_ / "out"))
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+
+  // A scene that fails to import is invalid input, naming the file.
+  write_text(dir_ / "in" / "broken.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"buffers\": [{\"uri\": \"../../etc/passwd\", \"byteLength\": 4}]}");
+  CookSettings broken = s;
+  broken.scene = dir_ / "in" / "broken.gltf";
+  try {
+    cook_scene(broken);
+    ADD_FAILURE() << "a hostile URI was accepted";
+  } catch (const CookError& e) {
+    EXPECT_EQ(e.kind(), CookErrorKind::invalid_input);
+    EXPECT_EQ(e.file(), broken.scene.string());
+    EXPECT_NE(std::string(e.what()).find("leaves the scene folder"), std::string::npos) << e.what();
+  }
+
+  // Cooking into the scene's own folder would overwrite the input: refused.
+  CookSettings self = s;
+  self.output_dir = dir_ / "in";
+  EXPECT_THROW(cook_scene(self), CookError);
+  EXPECT_TRUE(json::parse(bytes_of(scene)).contains("nodes"));
+}
+
+TEST(CookDepfile, EscapesLikeMake) {
+  EXPECT_EQ(make_depfile("out/a b.slf", {"/x/scene.gltf", "/x/my $dir/t#1.png"}),
+            "out/a\\ b.slf: \\\n  /x/scene.gltf \\\n  /x/my\\ $$dir/t\\#1.png\n");
+}
+
+} // namespace
+} // namespace slf::cook
