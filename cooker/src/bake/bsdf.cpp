@@ -104,6 +104,11 @@ Spectrum Bsdf::specular_fresnel(float cos_d) const {
   return Spectrum(0.0f);
 }
 
+glm::vec2 Bsdf::lobe_probabilities(float cos_o) const {
+  const LobeChoice p = choose_lobes(*this, cos_o);
+  return {p.diffuse, p.specular};
+}
+
 bool Bsdf::has_smooth() const {
   return max_component(lambert) > 0.0f || max_component(coupled) * (1.0f - coupled_rs) > 0.0f ||
          (fresnel != Fresnel::None && !mirror);

@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "slf/concentric_map.h"
+#include "slf/cook/fig4_scene.h"
 
 namespace slf::cook::detail {
 namespace {
@@ -94,16 +95,56 @@ Probe probe(const PointBakeContext& ctx, const SurfaceHit& hit, glm::vec3 n, glm
   return p;
 }
 
-// One shared incident sample, in the BSDF's local frame, with the strategy-count-weighted
-// density sums of Veach's balance heuristic that do not depend on w_o.
-struct Incident {
-  glm::vec3 wi{0.0f, 0.0f, 1.0f};
-  Spectrum emitted{0.0f};
-  Spectrum reflected{0.0f};
-  float direct_density = 0.0f;   // N_c p_c + N_l p_l (a delta light: N_l P_select)
-  float indirect_density = 0.0f; // N_c p_c
-  bool delta = false;
+// The smooth specular term of the point's BSDF, D G2 F / (4 wi.z wo.z) (bsdf.h), in float
+// with the per-direction factors precomputed: what the shared estimator's inner loop
+// evaluates for every (incident sample, outgoing direction) pair. The same formulas as
+// Bsdf::eval (Walter et al. 2007, Eq. 20 and 33; Heitz 2014, Eq. 99: G2 = 1 / (1 + Lambda_i
+// + Lambda_o)); the conductor Fresnel is the exact unpolarised reflectance in real
+// arithmetic (PBRT 3rd ed., FrConductor, Sec. 8.2.1), algebraically equal to the complex form
+// (PBRT 4th ed., Sec. 9.3.6) of fresnel_conductor.
+struct SpecularKernel {
+  float a2 = 1.0f;
+  Bsdf::Fresnel fresnel = Bsdf::Fresnel::None;
+  Spectrum f0{0.0f}, eta2{1.0f}, k2{0.0f}, eta2k2{0.0f};
+  float f90 = 1.0f;
+
+  explicit SpecularKernel(const Bsdf& b)
+      : a2(b.alpha * b.alpha), fresnel(b.fresnel), f0(b.f0), eta2(b.eta * b.eta), k2(b.k * b.k),
+        eta2k2(b.eta * b.eta * b.k * b.k), f90(b.f90) {}
+
+  // GGX D(h) for the unnormalised half vector t = wi + wo: a^2 / (pi (sin^2 + a^2 cos^2)^2)
+  // with sin^2 = (tx^2 + ty^2) / |t|^2 and cos^2 = tz^2 / |t|^2 (no square root; the same
+  // cancellation-free form as fig4::ggx_d).
+  float d(glm::vec3 t) const {
+    const float len2 = glm::dot(t, t);
+    const float den = t.x * t.x + t.y * t.y + a2 * t.z * t.z;
+    return den > 0.0f ? a2 * len2 * len2 * kInvPi / (den * den) : 0.0f;
+  }
+
+  Spectrum fresnel_at(float c) const {
+    if (fresnel == Bsdf::Fresnel::Schlick) {
+      const float m = 1.0f - c, m2 = m * m;
+      return f0 + (Spectrum(f90) - f0) * (m2 * m2 * m);
+    }
+    const float cos2 = c * c, sin2 = 1.0f - cos2;
+    Spectrum out;
+    for (int ch = 0; ch < 3; ++ch) {
+      const float t0 = eta2[ch] - k2[ch] - sin2;
+      const float a2pb2 = std::sqrt(std::max(0.0f, t0 * t0 + 4.0f * eta2k2[ch]));
+      const float t1 = a2pb2 + cos2;
+      const float a = std::sqrt(std::max(0.0f, 0.5f * (a2pb2 + t0)));
+      const float t2 = 2.0f * c * a;
+      const float rs = (t1 - t2) / (t1 + t2);
+      const float t3 = cos2 * a2pb2 + sin2 * sin2;
+      const float t4 = t2 * sin2;
+      const float rp = rs * (t3 - t4) / (t3 + t4);
+      out[ch] = 0.5f * (rp + rs);
+    }
+    return out;
+  }
 };
+
+float lambda(float cos_t, float alpha) { return static_cast<float>(fig4::smith_lambda(cos_t, alpha)); }
 
 } // namespace
 
@@ -124,10 +165,36 @@ void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& h
   const ShadingPoint sp = ctx.tracer->shading_point(hit, ng);
   const TangentFrame& frame = sp.frame;
   const Bsdf& bsdf = sp.bsdf;
-  const bool reflects = p.max_bounces > 0;
+  const int strata = p.cell_strata * p.cell_strata;
+  const int n_cells = p.m1 * p.m2;
+  const auto cell_dirs = static_cast<std::size_t>(strata);
+
+  // The outgoing directions of every cell's strata, in the BSDF's local frame (the same
+  // jittered grid per_direction uses).
+  std::vector<glm::vec3> wo(static_cast<std::size_t>(n_cells) * cell_dirs);
+  {
+    std::size_t at = 0;
+    for (int xi1 = 0; xi1 < p.m1; ++xi1)
+      for (int xi2 = 0; xi2 < p.m2; ++xi2)
+        for (int sx = 0; sx < p.cell_strata; ++sx)
+          for (int sy = 0; sy < p.cell_strata; ++sy)
+            wo[at++] = frame.to_local(stratum_direction(p, hrdf, ng, xi1, xi2, sx, sy, rng));
+  }
+  if (p.max_bounces <= 0) {
+    for (Spectrum& c : cells) c = sp.emitted;
+    return;
+  }
+  // A uniform rotation of the strata per cell picks which stratum guides each of the cell's
+  // BSDF samples (guide j: stratum (j + rotation) mod strata), so every stratum is equally
+  // likely to guide and the guides of a cell are spread over its strata.
+  const auto uniform_index = [&](int n) {
+    return std::min(static_cast<int>(uniform_float(rng) * static_cast<float>(n)), n - 1);
+  };
+  std::vector<int> guide_rot(static_cast<std::size_t>(n_cells));
+  for (int c = 0; c < n_cells; ++c) guide_rot[static_cast<std::size_t>(c)] = uniform_index(strata);
 
   // The shared strategies only see the smooth part of the BSDF; a BSDF without one needs none.
-  const bool shared = reflects && bsdf.has_smooth();
+  const bool shared = bsdf.has_smooth();
   const int n_total = shared ? p.incident_samples : 0;
   int n_light = shared && !ctx.lights->empty()
                     ? static_cast<int>(std::floor(static_cast<float>(n_total) * p.light_fraction))
@@ -136,11 +203,22 @@ void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& h
   if (p.light_fraction < 1.0f && n_total > 0) n_light = std::min(n_light, n_total - 1);
   const int n_cos = n_total - n_light;
   const auto fn_cos = static_cast<float>(n_cos), fn_light = static_cast<float>(n_light);
-  const int n_guided = !reflects ? 0 : bsdf.has_delta() ? std::max(p.guided_samples, 1) : p.guided_samples;
+  // Guided samples per cell. A delta lobe's samples serve only their own direction (nothing
+  // else can reuse them), so there every stratum gets its own: cells x strata x guided, as
+  // many as per_direction with direction_paths = guided.
+  const int n_guided = bsdf.has_delta() ? std::max(p.guided_samples, 1) * strata : p.guided_samples;
   const auto fn_guided = static_cast<float>(n_guided);
 
-  std::vector<Incident> incident;
-  incident.reserve(static_cast<std::size_t>(n_total));
+  // The pool: every traced incident sample, reused by every outgoing direction of the point.
+  struct Pooled {
+    glm::vec3 wi;                 // local frame, wi.z > 0
+    Spectrum emitted, reflected;  // L_e* and L_r* along wi
+    float direct = 0.0f;          // N_c p_c + N_l p_l (a delta light: N_l P_select)
+    float indirect = 0.0f;        // N_c p_c
+    bool delta_light = false;
+  };
+  std::vector<Pooled> pool;
+  pool.reserve(static_cast<std::size_t>(n_total + n_cells * n_guided));
   // Both loops stratify their first random dimension into N equal intervals (one sample each):
   // each sample is still distributed with the strategy's density, so the estimate stays
   // unbiased, but how many light samples go to each light (u.x selects it) no longer varies.
@@ -153,8 +231,8 @@ void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& h
     if (!(local.z > 0.0f) || !(glm::dot(wi, ng) > 0.0f)) continue; // the integrand is 0 there
     const Probe pr = probe(ctx, hit, frame.n, wi, rng);
     if (is_black(pr.emitted) && is_black(pr.reflected)) continue;
-    const float pc = local.z * kInvPi;
-    incident.push_back({local, pr.emitted, pr.reflected, fn_cos * pc + fn_light * pr.light_pdf, fn_cos * pc, false});
+    const float pc = fn_cos * local.z * kInvPi;
+    pool.push_back({local, pr.emitted, pr.reflected, pc + fn_light * pr.light_pdf, pc, false});
   }
   for (int i = 0; i < n_light; ++i) {
     const float u0 = std::min((static_cast<float>(i) + uniform_float(rng)) / fn_light, std::nextafter(1.0f, 0.0f));
@@ -162,50 +240,141 @@ void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& h
     const std::optional<LightSample> ls = ctx.lights->sample(hit.position, frame.n, u);
     if (!ls || is_black(ls->radiance) || !(glm::dot(ls->wi, ng) > 0.0f)) continue;
     const glm::vec3 local = frame.to_local(ls->wi);
-    if (!(local.z > 0.0f) || ctx.geometry->occluded(spawn_ray(hit, ls->wi, ls->distance))) continue;
-    const float density = ls->delta ? fn_light * ls->pdf : fn_cos * local.z * kInvPi + fn_light * ls->pdf;
-    incident.push_back({local, ls->radiance, Spectrum(0.0f), density, 0.0f, ls->delta});
+    if (!(local.z > 0.0f)) continue;
+    const Ray shadow = spawn_ray(hit, ls->wi, ls->distance);
+    if (ctx.lights->spheres_occlude(shadow, ls->sphere) || ctx.geometry->occluded(shadow)) continue;
+    const float pc = fn_cos * local.z * kInvPi;
+    if (ls->delta)
+      pool.push_back({local, ls->radiance, Spectrum(0.0f), fn_light * ls->pdf, 0.0f, true});
+    else
+      pool.push_back({local, ls->radiance, Spectrum(0.0f), pc + fn_light * ls->pdf, pc, false});
   }
 
-  average_over_strata(p, hrdf, ng, rng, cells, [&](glm::vec3 w_o) {
-    const glm::vec3 wo = frame.to_local(w_o);
-    Spectrum L = sp.emitted;
-    if (wo.z > 0.0f) {
-      // Shared samples: f L cos / (N_c p_c + N_l p_l + N_b p_b(.|w_o)) per sample; the
-      // indirect part has no light strategy in its sum.
-      for (const Incident& s : incident) {
-        const Spectrum f = bsdf.eval(wo, s.wi);
-        if (is_black(f)) continue;
-        if (s.delta) {
-          L += f * s.emitted * (s.wi.z / s.direct_density);
-          continue;
-        }
-        const float pb = fn_guided * bsdf.pdf(wo, s.wi);
-        Spectrum li = s.emitted / (s.direct_density + pb);
-        if (!is_black(s.reflected)) li += s.reflected / (s.indirect_density + pb);
-        L += f * li * s.wi.z;
+  // BSDF samples guided by the outgoing directions, n_guided per cell (guide j of a cell uses
+  // stratum (j + rotation) mod strata). Each is its own
+  // strategy (density Bsdf::pdf(w_g, .) for its guide w_g, drawn once), so the pool is
+  // Veach's multi-sample model with N_c + N_l + (cells x n_guided) strategies and every
+  // direction can reuse every guided sample: a sharp lobe at w_o is covered by the samples
+  // that all the directions near w_o guided. The smooth mixture density of the guides is
+  //   sum_g Bsdf::pdf(w_g, wi) = (sum_g P_d(w_g)) wi.z / pi + sum_g P_s(w_g) G1(w_g) D(h_g) / (4 w_g.z)
+  // (bsdf.h, lobe_probabilities), kept as the diffuse total and one (w_g, scale) per guide.
+  // Delta (mirror) samples belong to their own cell only: no other direction can reuse them.
+  const bool rough_specular = bsdf.fresnel != Bsdf::Fresnel::None && !bsdf.mirror;
+  float guide_diffuse = 0.0f;
+  std::vector<float> gx, gy, gz, gscale;
+  std::vector<Spectrum> delta_part(static_cast<std::size_t>(n_cells), Spectrum(0.0f));
+  for (int c = 0; c < n_cells; ++c)
+    for (int j = 0; j < n_guided; ++j) {
+      const glm::vec3 w =
+          wo[static_cast<std::size_t>(c) * cell_dirs + static_cast<std::size_t>((j + guide_rot[static_cast<std::size_t>(c)]) % strata)];
+      const glm::vec2 u2(uniform_float(rng), uniform_float(rng));
+      const float u_lobe = uniform_float(rng);
+      if (!(w.z > 0.0f)) continue; // sample() draws nothing there: a strategy of density 0
+      const glm::vec2 lobes = bsdf.lobe_probabilities(w.z);
+      guide_diffuse += lobes.x;
+      if (rough_specular && lobes.y > 0.0f) {
+        gx.push_back(w.x);
+        gy.push_back(w.y);
+        gz.push_back(w.z);
+        gscale.push_back(lobes.y / ((1.0f + lambda(w.z, bsdf.alpha)) * 4.0f * w.z));
       }
-      // Samples guided by w_o: the same weights for smooth lobes; a delta lobe has only
-      // this strategy, weight 1.
-      for (int j = 0; j < n_guided; ++j) {
-        const glm::vec2 u2(uniform_float(rng), uniform_float(rng));
-        const std::optional<BsdfSample> bs = bsdf.sample(wo, u2, uniform_float(rng));
-        if (!bs) continue;
-        const glm::vec3 wi = glm::normalize(frame.to_world(bs->wi));
-        if (!(glm::dot(wi, ng) > 0.0f)) continue;
-        const Probe pr = probe(ctx, hit, frame.n, wi, rng);
-        if (bs->delta) {
-          L += bs->weight * (pr.emitted + pr.reflected) / fn_guided;
-          continue;
-        }
-        const Spectrum f = bsdf.eval(wo, bs->wi);
-        const float pc = fn_cos * bs->wi.z * kInvPi, pb = fn_guided * bs->pdf;
-        const Spectrum li = pr.emitted / (pc + fn_light * pr.light_pdf + pb) + pr.reflected / (pc + pb);
-        L += f * li * bs->wi.z;
+      const std::optional<BsdfSample> bs = bsdf.sample(w, u2, u_lobe);
+      if (!bs) continue;
+      const glm::vec3 wi = glm::normalize(frame.to_world(bs->wi));
+      if (!(glm::dot(wi, ng) > 0.0f)) continue;
+      const Probe pr = probe(ctx, hit, frame.n, wi, rng);
+      if (bs->delta) {
+        delta_part[static_cast<std::size_t>(c)] += bs->weight * (pr.emitted + pr.reflected) / fn_guided;
+        continue;
       }
+      if (is_black(pr.emitted) && is_black(pr.reflected)) continue;
+      const float pc = fn_cos * bs->wi.z * kInvPi;
+      pool.push_back({bs->wi, pr.emitted, pr.reflected, pc + fn_light * pr.light_pdf, pc, false});
     }
-    return L;
-  });
+
+  // The guides' mixture density at every pooled sample (guides outer, so the inner loop is
+  // element-wise and vectorises), then each sample's weight
+  //   W = cos [L_e* / (N_c p_c + N_l p_l + sum_g p_g) + L_r* / (N_c p_c + sum_g p_g)]
+  // (the balance heuristic; a delta light sample: L cos / (N_l P_select)).
+  const std::size_t n_pool = pool.size();
+  std::vector<float> px(n_pool), py(n_pool), pz(n_pool), mix(n_pool);
+  for (std::size_t i = 0; i < n_pool; ++i) {
+    px[i] = pool[i].wi.x;
+    py[i] = pool[i].wi.y;
+    pz[i] = pool[i].wi.z;
+    mix[i] = guide_diffuse * pool[i].wi.z * kInvPi;
+  }
+  const SpecularKernel kernel(bsdf);
+  for (std::size_t g = 0; g < gscale.size(); ++g) {
+    const float wx = gx[g], wy = gy[g], wz = gz[g], sc = gscale[g];
+    for (std::size_t i = 0; i < n_pool; ++i) mix[i] += sc * kernel.d(glm::vec3(px[i] + wx, py[i] + wy, pz[i] + wz));
+  }
+  std::vector<Spectrum> weight(n_pool, Spectrum(0.0f));
+  Spectrum sum_w(0.0f), sum_fall_w(0.0f);
+  std::vector<float> lam_i(n_pool), fall_i(n_pool);
+  for (std::size_t i = 0; i < n_pool; ++i) {
+    const Pooled& s = pool[i];
+    Spectrum w(0.0f);
+    if (s.delta_light) {
+      w = s.emitted * (s.wi.z / s.direct);
+    } else {
+      const float dd = s.direct + mix[i], di = s.indirect + mix[i];
+      if (dd > 0.0f) w += s.emitted / dd;
+      if (di > 0.0f && !is_black(s.reflected)) w += s.reflected / di;
+      w *= s.wi.z;
+    }
+    weight[i] = w;
+    fall_i[i] = static_cast<float>(fig4::diffuse_falloff(s.wi.z));
+    lam_i[i] = rough_specular ? lambda(s.wi.z, bsdf.alpha) : 0.0f;
+    sum_w += w;
+    sum_fall_w += fall_i[i] * w;
+  }
+
+  // Per cell. The diffuse terms are separable in (wi, w_o) (Lambert is constant; f_AS is
+  // k (1 - (1 - wi.z/2)^5)(1 - (1 - wo.z/2)^5), Ashikhmin & Shirley 2000, Eq. 5), so every
+  // sample is applied at every stratum for O(1) per cell. The specular term is not: every
+  // pooled sample is evaluated at every stratum (the float kernel, no ray, no Bsdf call).
+  // Evaluating each sample at one randomly chosen stratum instead costs strata times less and
+  // is unbiased, but where the lobe is narrower than a stratum it is heavy-tailed (a sample
+  // lands in the lobe of the chosen stratum only rarely, with a large weight): measured, the
+  // mean over 8 seeds came out 9-14% low for alpha 0.05 on 4 x 4 strata.
+  const bool coupled = bsdf.coupled_rs < 1.0f && std::max(bsdf.coupled.x, std::max(bsdf.coupled.y, bsdf.coupled.z)) > 0.0f;
+  const Spectrum coupled_k = coupled ? bsdf.coupled * (28.0f / (23.0f * std::numbers::pi_v<float>) * (1.0f - bsdf.coupled_rs))
+                                     : Spectrum(0.0f);
+  const Spectrum lambert_k = bsdf.lambert * kInvPi;
+  const float inv_strata = 1.0f / static_cast<float>(strata);
+  std::vector<float> lam_o(cell_dirs);
+  for (int c = 0; c < n_cells; ++c) {
+    const glm::vec3* w_cell = wo.data() + static_cast<std::size_t>(c) * cell_dirs;
+    float valid = 0.0f, fall_o = 0.0f;
+    for (std::size_t s = 0; s < cell_dirs; ++s) {
+      if (!(w_cell[s].z > 0.0f)) continue;
+      valid += 1.0f;
+      fall_o += static_cast<float>(fig4::diffuse_falloff(w_cell[s].z));
+      if (rough_specular) lam_o[s] = lambda(w_cell[s].z, bsdf.alpha);
+    }
+    Spectrum L = sp.emitted + delta_part[static_cast<std::size_t>(c)] +
+                 (lambert_k * sum_w * valid + coupled_k * sum_fall_w * fall_o) * inv_strata;
+    if (rough_specular && valid > 0.0f) {
+      Spectrum spec(0.0f);
+      for (std::size_t st = 0; st < cell_dirs; ++st) {
+        const glm::vec3 w = w_cell[st];
+        if (!(w.z > 0.0f)) continue;
+        const float lo = lam_o[st], inv_4wz = 0.25f / w.z;
+        for (std::size_t i = 0; i < n_pool; ++i) {
+          const glm::vec3 wi(px[i], py[i], pz[i]);
+          const glm::vec3 t = wi + w;
+          const float len2 = glm::dot(t, t);
+          if (!(len2 > 0.0f)) continue;
+          const float cos_d = std::clamp(glm::dot(wi, t) / std::sqrt(len2), 0.0f, 1.0f);
+          const float scale = kernel.d(t) * inv_4wz / ((1.0f + lam_i[i] + lo) * wi.z);
+          spec += kernel.fresnel_at(cos_d) * weight[i] * scale;
+        }
+      }
+      L += spec * inv_strata;
+    }
+    cells[static_cast<std::size_t>(c)] = L;
+  }
 }
 
 } // namespace slf::cook::detail

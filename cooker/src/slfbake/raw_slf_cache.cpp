@@ -129,7 +129,14 @@ void hash_samples(Hasher& h, const ObjectSamples& o) {
   h.list(o.lookup, [&](std::int32_t i) { h.i64(i); });
 }
 
+// Revision of the estimators' results, hashed with the parameters: bumped whenever the values
+// a bake produces change for the same inputs (2: spherical lights cast shadows; the shared-
+// incident estimator pools the guided samples of all directions). It works alongside
+// kRawSlfCacheVersion, which versions the file layout.
+constexpr std::int64_t kBakeRevision = 2;
+
 void hash_params(Hasher& h, const BakeParams& p) {
+  h.i64(kBakeRevision);
   h.i64(p.m1), h.i64(p.m2), h.i64(p.cell_strata), h.i64(static_cast<int>(p.mode)), h.i64(p.direction_paths),
       h.i64(p.incident_samples), h.f32(p.light_fraction), h.i64(p.guided_samples), h.i64(p.max_bounces), h.u64(p.seed);
 }

@@ -164,6 +164,57 @@ TEST(SlfBakeGlossy, SharedIncidentAgreesWithPerDirection) {
   EXPECT_NEAR(mean_y(a, 0), mean_y(b, 0), 0.03 * mean_y(b, 0));
 }
 
+TEST(SlfBakeGlossy, ModesAgreeInExpectation) {
+  // Unbiasedness of the pooled estimator, material by material: shared_incident averaged over
+  // 8 seeds against per_direction with many paths, on a floor with a Lambert wall (indirect
+  // light), a spherical light and a dim sky. The tolerances are the noise of both sides
+  // (per_direction's sum over cells moved by 3% between 256 and 1024 paths; at alpha 0.05 by
+  // 11% between 64 and 2048, where shared_incident stayed within 0.5% from N 256 to 4096, so
+  // that case is left to the speedup measurement). Metallic GGX (alpha 0.1, Schlick), a gold
+  // conductor (alpha 0.1: the float real-arithmetic Fresnel of the inner loop) and a glTF
+  // dielectric (coupled diffuse + GGX, alpha 0.3: the separable diffuse sums).
+  Material gold = glossy_material(0.1f);
+  gold.conductor = Conductor{"custom", glm::vec3(0.143f, 0.374f, 1.442f), glm::vec3(3.983f, 2.385f, 1.603f)};
+  Material dielectric = glossy_material(0.3f);
+  dielectric.metallic_factor = 0.0f;
+  for (const Material& m : {glossy_material(0.1f), gold, dielectric}) {
+    Scene s = floor_scene(m);
+    s.materials.push_back(test::lambert_material(glm::vec3(0.7f, 0.5f, 0.3f)));
+    test::add_mesh(s, test::make_quad({-3, 1, 0}, {6, 0, 0}, {0, 0, 3}, 1), "wall"); // y = 1, facing -y
+    add_sphere_light(s, {0.6f, -0.4f, 1.2f}, 2.0f, 0.15f);
+    s.environment.kind = Environment::Kind::Constant;
+    s.environment.color = glm::vec3(0.05f);
+    const Rig rig(std::move(s));
+    const ObjectSamples pts = floor_points(1);
+    BakeParams direct = small_params(BakeMode::per_direction);
+    direct.cell_strata = 4;
+    direct.direction_paths = 256;
+    const RawSlf b = rig.bake(pts, direct);
+    const auto yb = b.plane(PlaneId::y).hrdf(0);
+    std::vector<double> ya(yb.size(), 0.0);
+    const int seeds = 8;
+    for (int seed = 0; seed < seeds; ++seed) {
+      BakeParams shared = small_params(BakeMode::shared_incident);
+      shared.cell_strata = 4;
+      shared.incident_samples = 256;
+      shared.guided_samples = 4;
+      shared.seed = 100 + static_cast<std::uint64_t>(seed);
+      const RawSlf a = rig.bake(pts, shared);
+      const auto y = a.plane(PlaneId::y).hrdf(0);
+      for (std::size_t c = 0; c < y.size(); ++c) ya[c] += y[c] / seeds;
+    }
+    double diff2 = 0.0, ref2 = 0.0, sa = 0.0, sb = 0.0;
+    for (std::size_t c = 0; c < yb.size(); ++c) {
+      diff2 += (ya[c] - yb[c]) * (ya[c] - yb[c]);
+      ref2 += static_cast<double>(yb[c]) * yb[c];
+      sa += ya[c];
+      sb += yb[c];
+    }
+    EXPECT_LT(std::sqrt(diff2 / ref2), 0.12) << m.name << (m.conductor ? " (conductor)" : "");
+    EXPECT_NEAR(sa, sb, 0.04 * sb) << m.name << (m.conductor ? " (conductor)" : "");
+  }
+}
+
 TEST(SlfBakeMirror, DeltaLobeComesFromGuidedSamples) {
   // A perfect mirror (F0 = 0.5, Schlick) under a constant sky of radiance L reflects the sky in
   // every direction: L_o = F(cos theta_o) L, between F0 L and L. Only the guided samples can
@@ -180,7 +231,9 @@ TEST(SlfBakeMirror, DeltaLobeComesFromGuidedSamples) {
   const Rig rig(std::move(s));
   const ObjectSamples pts = floor_points(1);
   BakeParams p = small_params(BakeMode::shared_incident);
-  p.cell_strata = 4;
+  // The two modes jitter their strata differently, and F changes fast in the grazing cells:
+  // 8 x 8 strata keep that difference well under the 5% tolerance (4 x 4 left one cell at 5.2%).
+  p.cell_strata = 8;
   const RawSlf a = rig.bake(pts, p);
   p.mode = BakeMode::per_direction;
   p.direction_paths = 1;

@@ -8,10 +8,11 @@
 //   its own paths).
 // - shared_incident: the incident field at a point does not depend on the outgoing direction,
 //   so N incident samples (cosine hemisphere + next-event light samples) are traced once per
-//   point and reused, with the BSDF applied, by every outgoing direction; a few BSDF samples
-//   guided by each outgoing direction cover sharp specular lobes (and are the only samples of
-//   delta lobes). The strategies are combined by multiple importance sampling with the
-//   balance heuristic (Veach 1997, Sec. 9.2.2), so the estimate stays unbiased.
+//   point and reused, with the BSDF applied, by every outgoing direction; BSDF samples guided
+//   by the outgoing directions of every cell cover sharp specular lobes and are pooled with
+//   them, so every direction reuses them too (delta lobes keep their own samples). The
+//   strategies are combined by multiple importance sampling with the balance heuristic over
+//   all of them (Veach 1997, Sec. 9.2.2), so the estimate stays unbiased.
 //
 // Frames: cell (xi1, xi2) is concentric_map.h's cell in SurfaceHit::frame() of the sample
 // point (the interpolated normal and tangent, no normal map), as the runtime decodes it. The
@@ -59,9 +60,11 @@ struct BakeParams {
   // (rounded down) are light samples when the scene has lights, the rest cosine samples.
   int incident_samples = 256;
   float light_fraction = 0.5f; // in [0, 1]
-  // shared_incident: BSDF samples per outgoing direction, >= 0; at least 1 is taken where the
-  // BSDF has a delta lobe (only these samples can find it). 0 together with light_fraction 1
-  // is rejected: no strategy would sample indirect light.
+  // shared_incident: BSDF samples per direction cell, >= 0, each guided by one of the cell's
+  // cell_strata^2 outgoing directions (chosen uniformly) and pooled with the incident samples,
+  // so every direction of the point reuses every guided sample (docs/bake.md); at least 1 is
+  // taken where the BSDF has a delta lobe (only these samples can find it). 0 together with
+  // light_fraction 1 is rejected: no strategy would sample indirect light.
   int guided_samples = 1;
   int max_bounces = 16;       // reflections per path, counting the one at the sample point, >= 0
   std::uint64_t seed = 1;
@@ -103,14 +106,23 @@ private:
 // have no finite radiance and are left out; 0 when no light has one.
 float light_peak_luminance(const Scene& scene);
 
+// What a bake traced, for benchmarks: the rays through EmbreeScene::intersect and ::occluded
+// (spherical lights are tested analytically and not counted), and the wall time.
+struct BakeStats {
+  std::uint64_t intersect_rays = 0;
+  std::uint64_t occluded_rays = 0;
+  double seconds = 0.0;
+};
+
 // Bakes the HRDFs of `samples` (HRDF i belongs to samples.points[i]) at params.m1 x m2.
 // RawSlf::name = samples.name; RawSlf::peak = light_peak_luminance(scene), or, when that is
 // 0 (only delta lights), the largest baked Y value (1 if that is not positive either).
 // Throws std::invalid_argument for parameters outside their documented ranges or a sample
 // point that names no triangle of samples.mesh (with the point's index), BakeCancelled when
 // `progress` returned false, and passes on what the path tracer throws. `lights` must have
-// been built from `geometry`.
+// been built from `geometry`. When `stats` is given it receives the ray counts (summed per
+// point, so they do not depend on the thread count) and the time.
 RawSlf bake_slf(const EmbreeScene& geometry, const Lights& lights, const ObjectSamples& samples,
-                const BakeParams& params, const BakeProgress& progress = {});
+                const BakeParams& params, const BakeProgress& progress = {}, BakeStats* stats = nullptr);
 
 } // namespace slf::cook

@@ -104,6 +104,12 @@ struct Bsdf {
   // is part of what pdf() leaves out, so estimates stay unbiased).
   std::optional<BsdfSample> sample(glm::vec3 wo, glm::vec2 u, float u_lobe) const;
 
+  // The probabilities with which sample() picks the diffuse terms (x) and the specular lobe
+  // (y) at cos(theta_o) = wo.z > 0: pdf(wo, wi) = x wi.z / pi + y * (the GGX VNDF density,
+  // Heitz 2018, G1(wo) D(h) / (4 wo.z)) for a rough lobe; for a mirror y is the probability
+  // of the delta sample. (0, 0) for a black BSDF.
+  glm::vec2 lobe_probabilities(float cos_o) const;
+
   bool has_delta() const { return mirror && fresnel != Fresnel::None; }
   // True when the BSDF has a non-delta part (next-event estimation is useful).
   bool has_smooth() const;
