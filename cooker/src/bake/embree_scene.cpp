@@ -32,6 +32,8 @@ bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && st
 
 constexpr float kOffsetScale = 1.0e-4f;
 
+thread_local RayCounts tls_ray_counts;
+
 float offset_distance(glm::vec3 p) {
   const float m = std::max(std::max(std::abs(p.x), std::abs(p.y)), std::abs(p.z));
   return kOffsetScale * std::max(1.0f, m);
@@ -73,6 +75,10 @@ struct EmbreeScene::Impl {
     if (device != nullptr) rtcReleaseDevice(device);
   }
 };
+
+RayCounts thread_ray_counts() { return tls_ray_counts; }
+
+void* EmbreeScene::native_scene() const { return impl_->scene; }
 
 TangentFrame SurfaceHit::frame() const {
   return has_tangent ? frame_from_normal_tangent(normal, tangent) : frame_from_normal(normal);
@@ -208,6 +214,7 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray) const {
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &context, &rh);
+  ++tls_ray_counts.intersect;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   const auto [mesh, primitive] = impl_->geometry[rh.hit.geomID];
   SurfaceHit h = point(mesh, primitive, rh.hit.primID, {rh.hit.u, rh.hit.v});
@@ -229,6 +236,7 @@ bool EmbreeScene::occluded(const Ray& ray) const {
   r.tfar = ray.tmax;
   r.mask = 0xFFFFFFFFu;
   rtcOccluded1(impl_->scene, &context, &r);
+  ++tls_ray_counts.occluded;
   // Embree sets tfar to -inf when it finds a hit.
   return r.tfar < 0.0f && std::isinf(r.tfar);
 }

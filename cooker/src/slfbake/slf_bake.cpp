@@ -92,7 +92,7 @@ float light_peak_luminance(const Scene& scene) {
 }
 
 RawSlf bake_slf(const EmbreeScene& geometry, const Lights& lights, const ObjectSamples& samples,
-                const BakeParams& params, const BakeProgress& progress) {
+                const BakeParams& params, const BakeProgress& progress, BakeStats* stats) {
   check_params(params);
   const Scene& scene = geometry.scene();
   check_points(scene, samples);
@@ -115,16 +115,23 @@ RawSlf bake_slf(const EmbreeScene& geometry, const Lights& lights, const ObjectS
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
   const auto start = std::chrono::steady_clock::now();
+  // Rays per point (each slot written by the one worker that bakes the point).
+  std::vector<RayCounts> point_rays(stats != nullptr ? n : 0);
 
   const auto bake_point = [&](std::size_t i) {
     const SamplePoint& pt = samples.points[i];
     const SurfaceHit hit = geometry.point(samples.mesh, pt.primitive, pt.triangle, pt.barycentric);
+    const RayCounts before = thread_ray_counts();
     Rng rng(derive_seed(params.seed, i));
     std::vector<Spectrum> rgb(cells);
     if (params.mode == BakeMode::per_direction)
       detail::bake_point_per_direction(ctx, hit, rng, rgb);
     else
       detail::bake_point_shared_incident(ctx, hit, rng, rgb);
+    if (stats != nullptr) {
+      const RayCounts after = thread_ray_counts();
+      point_rays[i] = {after.intersect - before.intersect, after.occluded - before.occluded};
+    }
     for (std::size_t c = 0; c < cells; ++c) {
       const glm::vec3 ycc = rgb_to_ycbcr(rgb[c]);
       for (int plane = 0; plane < 3; ++plane) slf.planes[static_cast<std::size_t>(plane)].values[i * cells + c] = ycc[plane];
@@ -153,6 +160,14 @@ RawSlf bake_slf(const EmbreeScene& geometry, const Lights& lights, const ObjectS
     });
   });
   if (done.load() < n) throw BakeCancelled(done.load(), n);
+  if (stats != nullptr) {
+    *stats = {};
+    for (const RayCounts& r : point_rays) {
+      stats->intersect_rays += r.intersect;
+      stats->occluded_rays += r.occluded;
+    }
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
 
   slf.peak = light_peak_luminance(scene);
   if (!(slf.peak > 0.0f)) {

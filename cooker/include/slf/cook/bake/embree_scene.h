@@ -62,6 +62,15 @@ glm::vec3 offset_origin(const SurfaceHit& hit, glm::vec3 direction);
 Ray spawn_ray(const SurfaceHit& hit, glm::vec3 direction,
               float max_distance = std::numeric_limits<float>::infinity());
 
+// Rays traced by EmbreeScene::intersect() and ::occluded() on the calling thread since it
+// started, over all EmbreeScenes: a plain thread_local count (no synchronisation in the hot
+// path). The SLF bake reads it before and after every point to report BakeStats.
+struct RayCounts {
+  std::uint64_t intersect = 0;
+  std::uint64_t occluded = 0;
+};
+RayCounts thread_ray_counts();
+
 class EmbreeScene {
 public:
   // Builds and commits the scene. Throws std::invalid_argument naming the primitive if a
@@ -83,6 +92,9 @@ public:
   SurfaceHit point(int mesh, int primitive, std::uint32_t triangle, glm::vec2 barycentric) const;
 
   const Scene& scene() const { return *scene_; }
+  // The committed RTCScene, as void* so that this header does not include Embree's: for
+  // benchmarks that measure raw rtcIntersect1 / rtcOccluded1 throughput on the same BVH.
+  void* native_scene() const;
   // Axis-aligned bounds of all triangles (lo > hi when the scene has none).
   glm::vec3 bounds_lo() const { return lo_; }
   glm::vec3 bounds_hi() const { return hi_; }
