@@ -3,3 +3,11 @@ add_executable(slf-bench slf_bench.cpp)
 target_link_libraries(slf-bench PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
 slf_target_defaults(slf-bench)
 target_compile_options(slf-bench PRIVATE -Wno-conversion -Wno-shadow)
+
+# slf-bake-bench: the bake's rays/s against raw Embree and shared_incident vs per_direction at
+# equal RMSE (docs/bake.md, "Measurement"). It calls rtcIntersect1 / rtcOccluded1 itself.
+find_package(embree 3 REQUIRED)
+add_executable(slf-bake-bench bake_bench.cpp)
+target_link_libraries(slf-bake-bench PRIVATE slf::cooker embree TBB::tbb CLI11::CLI11 fmt::fmt)
+slf_target_defaults(slf-bake-bench)
+target_compile_options(slf-bake-bench PRIVATE -Wno-conversion -Wno-shadow)
