@@ -41,6 +41,7 @@ add_subdirectory(cooker/slfbake)
 add_subdirectory(cooker/render)
 add_subdirectory(cooker/pipeline)
 add_subdirectory(cooker/cook)
+add_subdirectory(cmake)
 gtest_discover_tests(slf_cooker_tests TEST_PREFIX "cooker." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The CLI end to end, on a reduced sweep (the full Figure 4 sweep is scripts/run's job).
