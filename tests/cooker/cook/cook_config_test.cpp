@@ -1,0 +1,127 @@
+// The JSON cook config: every key reaches its setting, relative paths anchor at the config's
+// folder, and every mistake (unknown key, wrong type, out of range, bad JSON) is a CookError
+// naming the file and the key's path.
+#include "slf/cook/cook_config.h"
+
+#include <gtest/gtest.h>
+
+namespace slf::cook {
+namespace {
+
+CookError error_of(const std::string& text, CookSettings s = {}) {
+  try {
+    apply_cook_config(text, "/cfg/cook.json", s);
+  } catch (const CookError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return CookError(CookErrorKind::internal, "", "", "");
+}
+
+TEST(CookConfig, EveryKeyReachesItsSetting) {
+  CookSettings s;
+  CookCliConfig cli;
+  apply_cook_config(R"({
+    "method": ["cpca", "sh"], "clusters": 5, "exemplars": 7, "sparsity": [9, 5, 3], "error": 0.01,
+    "angular": "16x8", "resolution": 20, "spp": 33, "lod_levels": 3, "chroma_subsample": true,
+    "placement": "vertex", "environment": [0.5, 1, 2], "seed": 99, "threads": 2,
+    "cache": "cache", "output": "/abs/out", "report": "r.json", "quiet": true,
+    "objects": {"Floor": {"resolution": 40, "spp": 12, "clusters": 2, "exemplars": 3, "sparsity": 4, "error": 0.5}}
+  })",
+                    "/cfg/cook.json", s, &cli);
+  EXPECT_EQ(s.methods, (std::vector<Method>{Method::cpca, Method::sh}));
+  EXPECT_EQ(s.clusters, 5u);
+  EXPECT_EQ(s.exemplars, 7u);
+  EXPECT_EQ(s.sparsity, (std::array<std::uint32_t, 3>{9, 5, 3}));
+  EXPECT_EQ(s.epsilon, 0.01);
+  EXPECT_EQ(s.bake.m1, 16);
+  EXPECT_EQ(s.bake.m2, 8);
+  EXPECT_EQ(s.placement.resolution, 20);
+  EXPECT_EQ(s.bake.incident_samples, 33);
+  EXPECT_EQ(s.lod_levels, 3);
+  EXPECT_TRUE(s.chroma_subsample);
+  EXPECT_EQ(s.placement.mode, PlacementMode::vertex);
+  ASSERT_TRUE(s.environment && s.environment->color);
+  EXPECT_EQ(*s.environment->color, glm::vec3(0.5f, 1.0f, 2.0f));
+  EXPECT_EQ(s.seed, 99u);
+  EXPECT_EQ(s.threads, 2);
+  EXPECT_EQ(s.cache_dir, std::filesystem::path("/cfg/cache")); // relative to the config
+  EXPECT_EQ(cli.output, std::filesystem::path("/abs/out"));    // absolute stays
+  EXPECT_EQ(cli.report, std::filesystem::path("/cfg/r.json"));
+  EXPECT_EQ(cli.quiet, true);
+  EXPECT_EQ(s.config_file, std::filesystem::path("/cfg/cook.json"));
+  ASSERT_EQ(s.objects.count("Floor"), 1u);
+  const ObjectOverrides& f = s.objects["Floor"];
+  EXPECT_EQ(f.resolution, 40);
+  EXPECT_EQ(f.spp, 12);
+  EXPECT_EQ(f.clusters, 2u);
+  EXPECT_EQ(f.exemplars, 3u);
+  EXPECT_EQ(f.sparsity, (std::array<std::uint32_t, 3>{4, 4, 4}));
+  EXPECT_EQ(f.epsilon, 0.5);
+  EXPECT_NO_THROW(check_cook_settings([&] { CookSettings c = s; c.output_dir = "/o"; return c; }()));
+}
+
+TEST(CookConfig, KeysNotGivenKeepTheirValues) {
+  CookSettings s;
+  s.clusters = 3;
+  apply_cook_config(R"({"spp": 8, "environment": "sky.hdr"})", "/cfg/cook.json", s);
+  EXPECT_EQ(s.clusters, 3u);
+  EXPECT_EQ(s.bake.incident_samples, 8);
+  ASSERT_TRUE(s.environment);
+  EXPECT_EQ(s.environment->hdr_path, std::filesystem::path("/cfg/sky.hdr"));
+  apply_cook_config("{}", "/cfg/cook.json", s);
+  EXPECT_EQ(s.bake.incident_samples, 8);
+}
+
+TEST(CookConfig, MistakesNameTheFileAndTheKey) {
+  struct Case {
+    const char* text;
+    const char* where;
+    const char* what;
+  };
+  const Case cases[] = {
+      {R"({"clusterz": 4})", "clusterz", "unknown key"},
+      {R"({"objects": {"Floor": {"resolutoin": 4}}})", "objects.Floor.resolutoin", "unknown key"},
+      {R"({"clusters": "4"})", "clusters", "must be an integer"},
+      {R"({"clusters": 4.5})", "clusters", "must be an integer"},
+      {R"({"clusters": 0})", "clusters", "out of range"},
+      {R"({"clusters": 18446744073709551615})", "clusters", "out of range"},
+      {R"({"seed": -1})", "seed", "out of range"},
+      {R"({"sparsity": [32, 16]})", "sparsity", "needs 3 values"},
+      {R"({"sparsity": [32, 0, 16]})", "sparsity[1]", "out of range"},
+      {R"({"error": 2})", "error", "out of range"},
+      {R"({"angular": "32*16"})", "angular", "is not m1xm2"},
+      {R"({"angular": "0x16"})", "angular", "is not m1xm2"},
+      {R"({"method": "jpeg"})", "method", "unknown method 'jpeg'"},
+      {R"({"method": ["ceob", "ceob"]})", "method[1]", "listed twice"},
+      {R"({"method": []})", "method", "names no method"},
+      {R"({"placement": "uv"})", "placement", "not auto, texel or vertex"},
+      {R"({"environment": [1, -1, 1]})", "environment", "finite and >= 0"},
+      {R"({"environment": {"r": 1}})", "environment", "must be [r, g, b]"},
+      {R"({"chroma_subsample": 1})", "chroma_subsample", "true or false"},
+      {R"({"objects": {"Floor": 4}})", "objects.Floor", "must be a JSON object"},
+      {R"({"objects": {"Floor": {"resolution": 9000}}})", "objects.Floor.resolution", "out of range"},
+      {R"({"cache": ""})", "cache", "must not be empty"},
+      {R"([1, 2])", "(top level)", "must be a JSON object"},
+  };
+  for (const Case& c : cases) {
+    const CookError e = error_of(c.text);
+    EXPECT_EQ(e.kind(), CookErrorKind::invalid_arguments) << c.text;
+    EXPECT_EQ(e.file(), "/cfg/cook.json") << c.text;
+    EXPECT_EQ(e.where(), c.where) << c.text;
+    EXPECT_NE(e.what_only().find(c.what), std::string::npos) << c.text << ": " << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("/cfg/cook.json: " + std::string(c.where) + ": ", 0), 0u) << e.what();
+  }
+  const CookError bad = error_of("{\"clusters\": 4,\n,}");
+  EXPECT_NE(bad.what_only().find("line 2"), std::string::npos) << bad.what();
+}
+
+TEST(CookConfig, AngularParsesOnlyWellFormedSizes) {
+  EXPECT_EQ(parse_angular("32x16"), (std::pair<int, int>{32, 16}));
+  EXPECT_EQ(parse_angular("1x1"), (std::pair<int, int>{1, 1}));
+  for (const char* bad : {"", "x", "32x", "x16", "32x16x", "32 x16", "-1x4", "257x4", "4x0", "3.5x2"})
+    EXPECT_FALSE(parse_angular(bad)) << bad;
+}
+
+} // namespace
+} // namespace slf::cook
