@@ -24,11 +24,15 @@ public:
   StageProgress(const StageProgress&) = delete;
   StageProgress& operator=(const StageProgress&) = delete;
 
-  // `stage` names the work ("bake"); a new name starts a new line and a new clock.
+  // `stage` names the work ("bake"); a new name, or `done` going back (the same stage run
+  // again), starts a new line and a new clock.
   void update(const std::string& stage, const std::string& item, std::size_t done, std::size_t total) {
     if (quiet_) return;
     const Clock::time_point now = Clock::now();
-    if (stage != stage_) {
+    const bool again = stage == stage_ && (done < last_done_ || total != last_total_);
+    last_done_ = done;
+    last_total_ = total;
+    if (stage != stage_ || again) {
       if (open_line_) std::fputc('\n', stderr);
       open_line_ = false;
       stage_ = stage;
@@ -86,6 +90,8 @@ private:
   Clock::time_point start_{};
   Clock::time_point last_draw_{};
   int next_decile_ = 0;
+  std::size_t last_done_ = 0;
+  std::size_t last_total_ = 0;
 };
 
 } // namespace slf::tools

@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "progress_bar.h"
 #include "slf/cook/codec_registry.h"
 #include "slf/cook/encode_slf.h"
 #include "slf/cook/evaluation.h"
@@ -37,32 +38,17 @@ struct Dataset {
   int planes = 3;
 };
 
-// Progress on stderr: one rewritten line on a terminal, plain lines otherwise.
+// Progress on stderr (progress_bar.h), with Ctrl-C as the answer to "go on?".
 class Progress {
 public:
-  explicit Progress(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {}
-
+  explicit Progress(bool quiet) : bar_(quiet) {}
   bool update(const std::string& stage, std::size_t done, std::size_t total) {
-    if (quiet_) return !g_cancel;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double eta = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
-    const std::string line = fmt::format("{}: {}/{} ({:.0f}%), {:.0f} s elapsed, ETA {:.0f} s", stage, done, total,
-                                         100.0 * static_cast<double>(done) / static_cast<double>(total), elapsed, eta);
-    if (tty_) {
-      fmt::print(stderr, "\r\033[K{}", line);
-      if (done == total) fmt::print(stderr, "\n");
-    } else {
-      fmt::print(stderr, "{}\n", line);
-    }
+    bar_.update(stage, "", done, total);
     return !g_cancel;
   }
 
-  void restart() { start_ = std::chrono::steady_clock::now(); }
-
 private:
-  bool quiet_;
-  bool tty_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  slf::tools::StageProgress bar_;
 };
 
 std::vector<Method> parse_methods(const std::vector<std::string>& names) {
@@ -151,7 +137,6 @@ int main(int argc, char** argv) {
     for (const Dataset& d : datasets) {
       if (!quiet)
         fmt::print(stderr, "{}: {} HRDFs of {}x{}, peak {:g}\n", d.name, d.slf.n, d.slf.m1, d.slf.m2, d.slf.peak);
-      progress.restart();
       const auto sweep = run_sweep(d.slf.plane(PlaneId::y), d.slf.peak, d.name, d.roughness, config,
                                    [&](const SweepRow&, std::size_t done, std::size_t total) {
                                      return progress.update("sweep", done, total);

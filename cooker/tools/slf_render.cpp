@@ -8,12 +8,12 @@
 #include <csignal>
 #include <cstdio>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "progress_bar.h"
 #include "slf/cook/bake/embree_scene.h"
 #include "slf/cook/bake/lights.h"
 #include "slf/cook/bake/path_tracer.h"
