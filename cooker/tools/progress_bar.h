@@ -24,12 +24,13 @@ public:
   StageProgress(const StageProgress&) = delete;
   StageProgress& operator=(const StageProgress&) = delete;
 
-  // `stage` names the work ("bake"); a new name, or `done` going back (the same stage run
-  // again), starts a new line and a new clock.
+  // `stage` names the work ("bake"); a new name, `done` going back, or a restart() starts a
+  // new line and a new clock. A finished stage reports its end once.
   void update(const std::string& stage, const std::string& item, std::size_t done, std::size_t total) {
     if (quiet_) return;
     const Clock::time_point now = Clock::now();
-    const bool again = stage == stage_ && (done < last_done_ || total != last_total_);
+    const bool again = stage == stage_ && (done < last_done_ || total != last_total_ || restart_);
+    restart_ = false;
     last_done_ = done;
     last_total_ = total;
     if (stage != stage_ || again) {
@@ -67,6 +68,9 @@ public:
     }
   }
 
+  // The next update starts its stage afresh, even under the same name (the same stage run again).
+  void restart() { restart_ = true; }
+
 private:
   using Clock = std::chrono::steady_clock;
 
@@ -86,6 +90,7 @@ private:
   bool tty_;
   bool open_line_ = false;
   bool finished_ = false;
+  bool restart_ = false;
   std::string stage_;
   Clock::time_point start_{};
   Clock::time_point last_draw_{};

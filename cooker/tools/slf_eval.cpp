@@ -46,6 +46,7 @@ public:
     bar_.update(stage, "", done, total);
     return !g_cancel;
   }
+  void restart() { bar_.restart(); }
 
 private:
   slf::tools::StageProgress bar_;
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
     for (const Dataset& d : datasets) {
       if (!quiet)
         fmt::print(stderr, "{}: {} HRDFs of {}x{}, peak {:g}\n", d.name, d.slf.n, d.slf.m1, d.slf.m2, d.slf.peak);
+      progress.restart();
       const auto sweep = run_sweep(d.slf.plane(PlaneId::y), d.slf.peak, d.name, d.roughness, config,
                                    [&](const SweepRow&, std::size_t done, std::size_t total) {
                                      return progress.update("sweep", done, total);
