@@ -1,7 +1,8 @@
 // slf-info: what is in an .slf file, and whether it is valid. A thin shell over the runtime's
 // reader (slf_reader.h); it links slf_runtime only, so it ships with the decoder.
 //
-//   slf-info FILE.slf             header, section table, per-object and per-plane statistics
+//   slf-info FILE.slf             header, section table, per-object (placement, sample lookup)
+//                                 and per-plane statistics
 //   slf-info FILE.slf --validate  numbered diagnostics (docs/format.md), one per line
 //   --json                        the same as one JSON document on stdout
 //
@@ -69,6 +70,18 @@ std::string_view compression_name(format::Compression c) { return c == format::C
 
 std::string_view placement_name(PlacementKind k) { return k == PlacementKind::vertex ? "vertex" : "texel-grid"; }
 
+// Entries of the sample lookup that name an HRDF (the others are -1: uncovered texels, unused vertices).
+std::size_t mapped_entries(const Placement& p) {
+  std::size_t mapped = 0;
+  for (const std::int32_t v : p.lookup) mapped += v >= 0 ? 1 : 0;
+  return mapped;
+}
+
+std::string lookup_summary(const Placement& p) {
+  if (p.lookup.empty()) return "no sample lookup";
+  return fmt::format("sample lookup of {} entries ({} with an HRDF)", p.lookup.size(), mapped_entries(p));
+}
+
 // Stored and uncompressed bytes of every section of one plane (or object, kNoPlane).
 struct SectionBytes {
   std::uint64_t stored = 0, raw = 0;
@@ -129,7 +142,11 @@ int info(const std::string& path, bool json) {
                       {"width", obj.placement.width},
                       {"height", obj.placement.height},
                       {"vertex_count", obj.placement.vertex_count},
-                      {"uv_set", obj.placement.uv_set}}},
+                      {"uv_set", obj.placement.uv_set},
+                      {"lookup",
+                       {{"present", !obj.placement.lookup.empty()},
+                        {"entries", obj.placement.lookup.size()},
+                        {"mapped", mapped_entries(obj.placement)}}}}},
                     {"bake",
                      {{"m1", obj.bake.m1}, {"m2", obj.bake.m2}, {"spp", obj.bake.spp}, {"seed", obj.bake.seed}, {"peak", obj.bake.peak}}},
                     {"rgb", {{"psnr_eq5", obj.rgb.psnr_eq5}, {"psnr", obj.rgb.psnr}, {"rmse", obj.rgb.rmse}, {"bytes", obj.rgb.bytes}}},
@@ -182,10 +199,10 @@ int info(const std::string& path, bool json) {
   }
   for (std::uint32_t o = 0; o < asset.objects.size(); ++o) {
     const SlfObject& obj = asset.objects[o];
-    fmt::print("\n  object {} '{}': placement {} {}x{} ({} vertices), UV set {}; bake {}x{}, {} spp, seed {}, peak {}\n", o,
+    fmt::print("\n  object {} '{}': placement {} {}x{} ({} vertices), UV set {}, {}; bake {}x{}, {} spp, seed {}, peak {}\n", o,
                obj.name, placement_name(obj.placement.kind), obj.placement.width, obj.placement.height,
-               obj.placement.vertex_count, obj.placement.uv_set, obj.bake.m1, obj.bake.m2, obj.bake.spp, obj.bake.seed,
-               obj.bake.peak);
+               obj.placement.vertex_count, obj.placement.uv_set, lookup_summary(obj.placement), obj.bake.m1, obj.bake.m2,
+               obj.bake.spp, obj.bake.seed, obj.bake.peak);
     fmt::print("    RGB: PSNR (Eq. 5) {:.2f} dB, PSNR {:.2f} dB, RMSE {:.4g}, {} codec bytes\n", obj.rgb.psnr_eq5, obj.rgb.psnr,
                obj.rgb.rmse, obj.rgb.bytes);
     fmt::print("    {:<3} {:<6} {:>7} {:>7} {:>4} {:>4} {:>4} {:>8} {:>9} {:>6} {:>10} {:>10} {:>10} {:>8} {:>8} {:>10}\n", "",

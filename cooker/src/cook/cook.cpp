@@ -337,6 +337,7 @@ CookReport cook_scene(const CookSettings& settings, const CookProgress& progress
     where.height = static_cast<std::uint32_t>(w.samples.height);
     where.uv_set = static_cast<std::uint32_t>(w.samples.uv_set);
     if (w.samples.kind == PlacementKind::vertex) where.vertex_count = w.samples.lookup.size();
+    where.lookup = w.samples.lookup; // the texel/vertex -> HRDF map: stored in the asset (format 1.1)
     const BakeInfo bake_info{.m1 = static_cast<std::uint32_t>(w.settings.bake.m1),
                              .m2 = static_cast<std::uint32_t>(w.settings.bake.m2),
                              .spp = static_cast<std::uint32_t>(w.settings.bake.incident_samples),

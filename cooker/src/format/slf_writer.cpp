@@ -1,7 +1,8 @@
 // The .slf writer (slf_writer.h). Sections go in this order, so that a streamer finds
-// everything small first and then reads each plane's bulk data in one pass: every object's
-// record, then every plane's record and LOD table, then per object and plane the cluster map,
-// exemplar ids, counts, dictionary, coefficient values and indices.
+// everything small first and then reads each object's bulk data in one pass: every object's
+// record, then every plane's record and LOD table, then per object its sample lookup (if any)
+// and, per plane, the cluster map, exemplar ids, counts, dictionary, coefficient values and
+// indices.
 #include "slf/cook/slf_writer.h"
 
 #include <algorithm>
@@ -141,6 +142,30 @@ PlaneSections encode_plane_sections(const SlfPlane& sp, const std::string& where
   return s;
 }
 
+// The sample lookup section: every entry checked against the placement and the planes' n.
+std::vector<std::byte> encode_lookup(const SlfObject& obj, const ObjectInfo& info, const std::string& where) {
+  const std::vector<std::int32_t>& lookup = obj.placement.lookup;
+  const std::uint64_t n = obj.planes[0].encoded.n();
+  if (obj.planes[1].encoded.n() != n || obj.planes[2].encoded.n() != n)
+    throw std::invalid_argument(fmt::format("{}: sample lookup: the planes hold {}, {} and {} HRDFs, a lookup needs one count",
+                                            where, n, obj.planes[1].encoded.n(), obj.planes[2].encoded.n()));
+  if (n > kMaxLookupHrdfs)
+    throw std::invalid_argument(fmt::format("{}: sample lookup: {} HRDFs, more than a lookup can index", where, n));
+  const std::uint64_t entries = lookup_entries(info);
+  if (lookup.size() != entries)
+    throw std::invalid_argument(
+        fmt::format("{}: sample lookup has {} entries, the placement ({}) needs {}", where, lookup.size(),
+                    obj.placement.kind == PlacementKind::texel_grid
+                        ? fmt::format("texel grid {}x{}", obj.placement.width, obj.placement.height)
+                        : fmt::format("{} vertices", obj.placement.vertex_count),
+                    entries));
+  for (std::size_t i = 0; i < lookup.size(); ++i)
+    if (lookup[i] < -1 || static_cast<std::int64_t>(lookup[i]) >= static_cast<std::int64_t>(n))
+      throw std::invalid_argument(
+          fmt::format("{}: sample lookup entry {} is {}, outside [-1, {}) (the object's HRDFs)", where, i, lookup[i], n));
+  return packed(lookup.size(), lookup_bits(n), [&](std::size_t i) { return static_cast<std::uint32_t>(lookup[i] + 1); });
+}
+
 std::vector<std::byte> zstd_compress(std::span<const std::byte> data, int level) {
   ZSTD_CCtx* ctx = ZSTD_createCCtx();
   if (!ctx) throw std::runtime_error("zstd: cannot allocate a compression context");
@@ -204,6 +229,8 @@ std::vector<std::byte> serialize_slf(const SlfAsset& asset, const SlfWriteOption
     encode_object_info(info, record);
     std::memcpy(record.data() + kObjectInfoSize, obj.name.data(), obj.name.size());
     add(object_sections, SectionType::object_info, o, kNoPlane, std::move(record));
+    if (!obj.placement.lookup.empty())
+      add(bulk_sections, SectionType::sample_lookup, o, kNoPlane, encode_lookup(obj, info, where));
 
     for (int p = 0; p < 3; ++p) {
       PlaneSections s = encode_plane_sections(obj.planes[p], plane_where(obj, o, p));

@@ -15,9 +15,11 @@
 
 namespace slf {
 
-// Where the object's HRDFs live on its surface. The bake (issue 3) fills it; the format
-// stores it as given and checks only that `kind` is known: a texel grid usually has fewer
-// HRDFs than width * height (uncovered texels hold none), so no count relation is imposed.
+// Where the object's HRDFs live on its surface. The bake (issue 3) fills it. The grid size,
+// vertex count and UV set are stored as given (a texel grid usually has fewer HRDFs than
+// width * height: uncovered texels hold none); `lookup` maps each texel or vertex to its HRDF,
+// and when present the format checks it against the placement and the planes (docs/format.md,
+// "Sample lookup").
 enum class PlacementKind : std::uint8_t { texel_grid = 0, vertex = 1 };
 inline constexpr int kPlacementKindCount = 2;
 
@@ -27,6 +29,11 @@ struct Placement {
   std::uint32_t height = 0;
   std::uint64_t vertex_count = 0; // vertex placement: one HRDF per vertex
   std::uint32_t uv_set = 0;       // glTF TEXCOORD_<uv_set> of the lightmap UVs
+  // Texel -> HRDF (cook::ObjectSamples::lookup): texel grid, width * height entries row-major
+  // (row 0 at v = 0); vertex, vertex_count entries (each primitive's vertices in order). Each
+  // is an HRDF index (< every plane's n) or -1 where no HRDF is (uncovered texels, unused
+  // vertices). Empty: the file has none (1.0 files, or assets made without one).
+  std::vector<std::int32_t> lookup;
   friend bool operator==(const Placement&, const Placement&) = default;
 };
 

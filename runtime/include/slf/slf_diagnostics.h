@@ -41,8 +41,9 @@ enum class Diag : std::uint16_t {
   bad_lod_table = 28,            // LOD layer starts disagree with the coefficient counts
   invalid_plane = 29,            // the rebuilt EncodedPlane fails slf::validate()
   limit_exceeded = 30,           // decoding would need more memory than the reader's limit
+  bad_sample_lookup = 31,        // sample lookup names an HRDF >= n, or cannot apply (planes' n differ, n too large, no entries)
 };
-inline constexpr std::uint16_t kDiagCount = 30; // ids run 1..kDiagCount
+inline constexpr std::uint16_t kDiagCount = 31; // ids run 1..kDiagCount
 
 // "SLF007".
 inline std::string diag_code(std::uint16_t id) {

@@ -34,8 +34,9 @@ namespace slf::format {
 inline constexpr std::array<std::uint8_t, 8> kMagic{0x89, 'S', 'L', 'F', '\r', '\n', 0x1A, '\n'};
 // A reader rejects any other major version; a newer minor version of the same major only adds
 // optional content (longer header, new section types, optional feature bits) that it skips.
+// 1.1 added the sample lookup section (SectionType::sample_lookup); 1.0 files have none.
 inline constexpr std::uint16_t kMajorVersion = 1;
-inline constexpr std::uint16_t kMinorVersion = 0;
+inline constexpr std::uint16_t kMinorVersion = 1;
 inline constexpr std::uint64_t kAlignment = 16;
 
 // Required features: a reader that does not know a set bit must reject the file.
@@ -115,8 +116,14 @@ enum class SectionType : std::uint32_t {
   dictionary = 7,          // per plane: clusters * dictionary_floats fp16 values
   coefficient_values = 8,  // per plane: coefficient_total fp16 values, rank-major
   coefficient_indices = 9, // per plane without implicit indices: coefficient_total indices, packed, rank-major
+  sample_lookup = 10,      // per object, optional (1.1): lookup_entries() values index + 1, packed (lookup_bits)
 };
-inline constexpr std::uint32_t kSectionTypeMax = 9; // 1..kSectionTypeMax known; others skipped
+inline constexpr std::uint32_t kSectionTypeMax = 10; // 1..kSectionTypeMax known; others skipped
+// Object-level sections (plane field kNoPlane): object info and sample lookup; all others are per plane.
+inline constexpr bool is_object_section(std::uint32_t type) {
+  return type == static_cast<std::uint32_t>(SectionType::object_info) ||
+         type == static_cast<std::uint32_t>(SectionType::sample_lookup);
+}
 std::string_view section_type_name(std::uint32_t type); // "coefficient values", "unknown"
 
 enum class Compression : std::uint8_t { none = 0, zstd = 1 };
@@ -192,6 +199,19 @@ struct ObjectInfo {
 };
 void encode_object_info(const ObjectInfo& o, std::span<std::byte> out); // out[0, kObjectInfoSize)
 ObjectInfo decode_object_info(std::span<const std::byte> in);
+
+// ---- sample lookup (1.1) ------------------------------------------------------------------
+
+// The texel -> HRDF (or vertex -> HRDF) lookup of an object (Placement::lookup): one entry per
+// texel of the width x height grid (row-major, row 0 at v = 0) or per vertex, each the HRDF
+// index, or -1 where there is none, stored as index + 1 (0 = none) in lookup_bits(n) bits,
+// packed like every other packed field. n is the object's HRDF count (every plane's n); the
+// index must fit an int32, so n <= kMaxLookupHrdfs.
+inline constexpr std::uint64_t kMaxLookupHrdfs = 0x7FFFFFFFu;
+// Entries the placement implies: width * height (texel grid, kind 0) or vertex_count (vertex,
+// kind 1); 0 for an unknown kind.
+std::uint64_t lookup_entries(const ObjectInfo& o);
+unsigned lookup_bits(std::uint64_t n); // bits_for(n + 1)
 
 // ---- plane info --------------------------------------------------------------------------
 

@@ -57,6 +57,7 @@ std::string_view section_type_name(std::uint32_t type) {
   case 7: return "dictionary";
   case 8: return "coefficient values";
   case 9: return "coefficient indices";
+  case 10: return "sample lookup";
   default: return "unknown";
   }
 }
@@ -143,6 +144,16 @@ ObjectInfo decode_object_info(std::span<const std::byte> in) {
   o.rgb_rmse = get<double>(in, object_field::rgb_rmse);
   return o;
 }
+
+std::uint64_t lookup_entries(const ObjectInfo& o) {
+  switch (o.placement) {
+  case 0: return std::uint64_t{o.width} * o.height; // u32 * u32 fits u64
+  case 1: return o.vertex_count;
+  default: return 0;
+  }
+}
+
+unsigned lookup_bits(std::uint64_t n) { return n == UINT64_MAX ? 64u : bits_for(n + 1); }
 
 void encode_plane_info(const PlaneInfo& p, std::span<std::byte> out) {
   put(out, plane_field::method, p.method);

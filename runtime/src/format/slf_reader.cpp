@@ -63,6 +63,7 @@ std::string_view diag_name(Diag d) {
   case Diag::bad_lod_table: return "bad-lod-table";
   case Diag::invalid_plane: return "invalid-plane";
   case Diag::limit_exceeded: return "limit-exceeded";
+  case Diag::bad_sample_lookup: return "bad-sample-lookup";
   }
   return "unknown";
 }
@@ -73,9 +74,7 @@ Error make_error(const std::string& file, Diag id, std::string where, std::uint6
   return Error{static_cast<std::uint16_t>(id), file, std::move(where), offset, std::move(what)};
 }
 
-bool is_plane_section(std::uint32_t type) {
-  return type >= static_cast<std::uint32_t>(SectionType::plane_info) && type <= kSectionTypeMax;
-}
+bool is_plane_section(std::uint32_t type) { return type >= 1 && type <= kSectionTypeMax && !is_object_section(type); }
 
 bool is_known(std::uint32_t type) { return type >= 1 && type <= kSectionTypeMax; }
 
@@ -389,6 +388,9 @@ public:
       if (auto s = load_plane_info(p, records[p]); !s) return s.error();
       memory = sat_add(memory, estimate(records[p]));
     }
+    // The sample lookup (1.1, optional): one int32 per texel or vertex once decoded.
+    const auto lookup = f_.find(SectionType::sample_lookup, object_, kNoPlane);
+    if (lookup) memory = sat_add(memory, sat_mul(lookup_entries(info_), sizeof(std::int32_t)));
     if (memory > f_.options().max_object_bytes)
       return make_error(f_.name(), Diag::limit_exceeded, fmt::format("object {}", object_),
                         f_.sections()[records[0].section].offset,
@@ -397,6 +399,8 @@ public:
     if (auto s = check_unexpected(records); !s) return s.error();
     for (std::uint8_t p = 0; p < 3; ++p)
       if (auto s = load_plane(p, records[p], out.planes[p]); !s) return s.error();
+    if (lookup)
+      if (auto s = load_lookup(*lookup, records, out.placement); !s) return s.error();
     return out;
   }
 
@@ -423,6 +427,7 @@ private:
       return at(Diag::bad_section_size, d.index, d.offset,
                 fmt::format("holds {} bytes, the object record needs {}", d.bytes.size(), kObjectInfoSize));
     const ObjectInfo o = decode_object_info(d.bytes);
+    info_ = o;
     if (o.name_length != d.bytes.size() - kObjectInfoSize)
       return at(Diag::bad_section_size, d.index, d.offset + object_field::name_length,
                 fmt::format("name of {} bytes, but the section holds {} after the record", o.name_length,
@@ -436,7 +441,7 @@ private:
       if (std::isnan(v)) return at(Diag::bad_object_info, d.index, d.offset + field, "value is NaN");
     const auto* name = reinterpret_cast<const char*>(d.bytes.data() + kObjectInfoSize);
     out.name.assign(name, o.name_length);
-    out.placement = {static_cast<PlacementKind>(o.placement), o.width, o.height, o.vertex_count, o.uv_set};
+    out.placement = {static_cast<PlacementKind>(o.placement), o.width, o.height, o.vertex_count, o.uv_set, {}};
     out.bake = {o.bake_m1, o.bake_m2, o.spp, o.seed, o.peak};
     out.rgb = {o.rgb_psnr_eq5, o.rgb_psnr, o.rgb_rmse, 0};
     return {};
@@ -655,8 +660,50 @@ private:
     return {};
   }
 
+  // The sample lookup section (index i): entries as the placement implies, each HRDF index + 1
+  // at lookup_bits(n), n shared by the three planes; decoded into out.lookup (-1: no HRDF).
+  Status load_lookup(std::size_t i, const std::array<PlaneRecord, 3>& records, Placement& out) const {
+    auto data = read_payload(f_, i);
+    if (!data) return data.error();
+    const Payload& d = data.value();
+    const std::uint64_t n = records[0].info.n;
+    if (records[1].info.n != n || records[2].info.n != n)
+      return at(Diag::bad_sample_lookup, i, d.offset,
+                fmt::format("the planes hold {}, {} and {} HRDFs: a lookup needs one count", n, records[1].info.n,
+                            records[2].info.n));
+    if (n > kMaxLookupHrdfs)
+      return at(Diag::bad_sample_lookup, i, d.offset,
+                fmt::format("{} HRDFs, more than a lookup can index ({})", n, kMaxLookupHrdfs));
+    const bool texel = info_.placement == static_cast<std::uint8_t>(PlacementKind::texel_grid);
+    const std::string placement = texel ? fmt::format("texel grid {}x{}", info_.width, info_.height)
+                                        : fmt::format("{} vertices", info_.vertex_count);
+    const std::uint64_t entries = lookup_entries(info_);
+    if (entries == 0)
+      return at(Diag::bad_sample_lookup, i, d.offset, fmt::format("the placement ({}) has no entries to look up", placement));
+    const unsigned bits = lookup_bits(n);
+    const auto size = packed_bytes(entries, bits);
+    if (!size || d.bytes.size() != *size)
+      return at(Diag::bad_section_size, i, d.offset,
+                fmt::format("holds {} bytes, the placement ({}) implies {} entries of {} bits: {} bytes", d.bytes.size(),
+                            placement, entries, bits, size ? fmt::format("{}", *size) : std::string("overflowing")));
+    if (auto s = check_tail(d, entries, bits); !s) return s;
+    out.lookup.resize(static_cast<std::size_t>(entries));
+    for (std::uint64_t j = 0; j < entries; ++j) {
+      const std::uint32_t v = unpack_bits(d.bytes, j, bits); // index + 1; bits <= 31
+      if (v > n)
+        return at(Diag::bad_sample_lookup, i, d.offset + j * bits / 8,
+                  fmt::format("{} names HRDF {}, the object has {}",
+                              texel ? fmt::format("texel ({}, {})", j % info_.width, j / info_.width)
+                                    : fmt::format("vertex {}", j),
+                              v - 1, n));
+      out.lookup[static_cast<std::size_t>(j)] = static_cast<std::int32_t>(v) - 1;
+    }
+    return {};
+  }
+
   const SlfFile& f_;
   std::uint32_t object_;
+  ObjectInfo info_; // the object record, once load_info() has read it
 };
 
 } // namespace

@@ -116,6 +116,10 @@ TEST_F(CookTest, EveryMethodCooksAnAssetThatDecodesToTheEncodersReconstruction) 
       const RawSlfCacheLoad raw = load_raw_slf(s.cache_dir, raw_slf_cache_key(import_gltf(scene),
           place_samples(import_gltf(scene), s.placement)[o], [&] { BakeParams b = s.bake; b.seed = s.seed; return b; }()));
       ASSERT_TRUE(raw.slf) << raw.miss_reason;
+      // The texel (Floor) or vertex (box) -> HRDF lookup of sample placement is stored (format 1.1).
+      const std::vector<std::int32_t> lookup = place_samples(import_gltf(scene), s.placement)[o].lookup;
+      EXPECT_FALSE(lookup.empty());
+      EXPECT_EQ(object.placement.lookup, lookup) << method_name(s.methods[m]) << " object " << o;
       for (int p = 0; p < 3; ++p) {
         const EncodedPlane& loaded = object.planes[p].encoded;
         ASSERT_EQ(validate(loaded), "");

@@ -1,5 +1,7 @@
-// Cooker side of the golden bytes: the writer must still produce exactly the frozen v1 files.
-// To regenerate after an intended format change (a new major version), run
+// Cooker side of the golden bytes: the writer must still produce exactly the frozen files of
+// the current version (golden_slf.h, format 1.1). To regenerate after an intended format
+// change (a new version), first keep the previous bytes for the reader's compatibility tests
+// (as golden_slf_1_0.h keeps 1.0's), then run
 //   SLF_GOLDEN_OUT=tests/runtime/format/golden_slf.h (then, on the same line)
 //     build/tests/slf_cooker_tests --gtest_also_run_disabled_tests --gtest_filter=SlfGolden.DISABLED_Regenerate
 #include <cstdio>
@@ -36,12 +38,13 @@ TEST(SlfGolden, DISABLED_Regenerate) {
   const auto plain = serialize_slf(tiny_asset(), {.compression = SectionCompression::none});
   const auto zstd = serialize_slf(tiny_asset(), {.compression = SectionCompression::zstd});
   std::ofstream f(out);
-  f << "// Golden bytes of the tiny v1 asset (slf_test_util.h: tiny_asset()), written by\n"
-       "// SlfGolden.DISABLED_Regenerate (slf_golden_writer_test.cpp). Never edit by hand: these freeze\n"
-       "// format version 1.0. kGoldenSlf stores every section uncompressed (so that fixtures can\n"
-       "// patch records in place); kGoldenSlfZstd forces zstd on every non-empty\n"
-       "// section, and its bytes are those of libzstd kGoldenZstdVersion (zstd's output may change\n"
-       "// between versions; the reader must load it whatever the version).\n"
+  f << "// Golden bytes of the tiny asset (slf_test_util.h: tiny_asset(), with its sample lookup),\n"
+       "// written by SlfGolden.DISABLED_Regenerate (slf_golden_writer_test.cpp). Never edit by hand:\n"
+       << fmt::format("// these freeze format version {}.{} (golden_slf_1_0.h keeps 1.0's). kGoldenSlf stores every\n",
+                      format::kMajorVersion, format::kMinorVersion)
+    << "// section uncompressed (so that fixtures can patch records in place); kGoldenSlfZstd forces\n"
+       "// zstd on every non-empty section, and its bytes are those of libzstd kGoldenZstdVersion\n"
+       "// (zstd's output may change between versions; the reader must load it whatever the version).\n"
        "#pragma once\n\n#include <array>\n\nnamespace slf::testing {\n\n"
     << fmt::format("inline constexpr unsigned kGoldenZstdVersion = {};\n\n", ZSTD_versionNumber())
     << as_array("kGoldenSlf", plain) << "\n"

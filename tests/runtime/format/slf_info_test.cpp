@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "golden_slf.h"
+#include "golden_slf_1_0.h"
 #include "slf/slf_diagnostics.h"
 #include "slf_test_util.h"
 
@@ -102,7 +103,7 @@ const std::vector<Fixture>& fixtures() {
       {Diag::section_reserved, [] { return entry_patch(golden(), 2, [](auto& e) { e.reserved1 = 1; }); }, 1},
       {Diag::bad_compression, [] { return entry_patch(golden(), 2, [](auto& e) { e.compression = format::Compression{5}; }); }, 1},
       {Diag::section_misaligned, [] { return entry_patch(golden(), 2, [](auto& e) { e.offset += 8; }); }, 1},
-      {Diag::section_out_of_bounds, [] { return entry_patch(golden(), 18, [](auto& e) { e.offset += 4096; }); }, 1},
+      {Diag::section_out_of_bounds, [] { return entry_patch(golden(), 19, [](auto& e) { e.offset += 4096; }); }, 1},
       {Diag::section_overlap, [] { auto b = golden(); auto o = entry(b, 2).offset; return entry_patch(b, 3, [o](auto& e) { e.offset = o; }); }, 1},
       {Diag::nonzero_padding, [] { auto b = golden(); auto e = entry(b, 0); b[e.offset + e.stored_size] = std::byte{1}; return b; }, 1},
       {Diag::bad_section_id, [] { return entry_patch(golden(), 2, [](auto& e) { e.object = 3; }); }, 1},
@@ -119,6 +120,8 @@ const std::vector<Fixture>& fixtures() {
       {Diag::bad_lod_table, [] { return payload_patch(golden(), SectionType::lod_table, 0, 8, std::uint64_t{3}); }, 1},
       {Diag::invalid_plane, [] { return payload_patch(golden(), SectionType::coefficient_values, 0, 0, std::uint16_t{0x7E00}); }, 1},
       {Diag::limit_exceeded, [] { return payload_patch(golden(), SectionType::plane_info, 0, format::plane_field::n, std::uint64_t{1} << 40); }, 1},
+      // The lookup's first 3-bit entry (byte 0 is 0x81: entries 1, 0, ...) set to 7: HRDF 6 of 5.
+      {Diag::bad_sample_lookup, [] { return payload_patch(golden(), SectionType::sample_lookup, format::kNoPlane, 0, std::uint8_t{0x87}); }, 1},
   };
   return f;
 }
@@ -136,16 +139,16 @@ truncated-header.slf: invalid (1 problem)
       /* SLF003 */ R"(SLF003 bad-magic.slf: header at byte 0: not an .slf file (bad magic)
 bad-magic.slf: invalid (1 problem)
 )",
-      /* SLF004 */ R"(SLF004 unsupported-version.slf: header at byte 8: format version 2.0, this reader reads major version 1
+      /* SLF004 */ R"(SLF004 unsupported-version.slf: header at byte 8: format version 2.1, this reader reads major version 1
 unsupported-version.slf: invalid (1 problem)
 )",
-      /* SLF005 */ R"(SLF005 bad-header-size.slf: header at byte 12: header size 72 (a multiple of 16, at least 64, within the 1832-byte file)
+      /* SLF005 */ R"(SLF005 bad-header-size.slf: header at byte 12: header size 72 (a multiple of 16, at least 64, within the 1896-byte file)
 bad-header-size.slf: invalid (1 problem)
 )",
-      /* SLF006 */ R"(SLF006 table-out-of-bounds.slf: header at byte 40: section table of 1000 entries ends at byte 48064, past the end of the 1832-byte file
+      /* SLF006 */ R"(SLF006 table-out-of-bounds.slf: header at byte 40: section table of 1000 entries ends at byte 48064, past the end of the 1896-byte file
 table-out-of-bounds.slf: invalid (1 problem)
 )",
-      /* SLF007 */ R"(SLF007 header-checksum.slf: header at byte 56: header checksum mismatch (stored 0x34512aa124109731, computed 0x96ed8f5622d1a08e)
+      /* SLF007 */ R"(SLF007 header-checksum.slf: header at byte 56: header checksum mismatch (stored 0xc93da7b5f6f04bc7, computed 0x820253339fec13f7)
 header-checksum.slf: invalid (1 problem)
 )",
       /* SLF008 */ R"(SLF008 header-reserved.slf: header at byte 48: reserved field is 0x1, must be 0
@@ -154,7 +157,7 @@ header-reserved.slf: invalid (1 problem)
       /* SLF009 */ R"(SLF009 unknown-required-feature.slf: header at byte 16: unknown required feature bits 0x20
 unknown-required-feature.slf: invalid (1 problem)
 )",
-      /* SLF010 */ R"(SLF010 file-size-mismatch.slf: header at byte 32: header says 1832 bytes, the file has 1848
+      /* SLF010 */ R"(SLF010 file-size-mismatch.slf: header at byte 32: header says 1896 bytes, the file has 1912
 file-size-mismatch.slf: invalid (1 problem)
 )",
       /* SLF011 */ R"(SLF011 section-reserved.slf: section table entry 2 at byte 172: reserved field is not 0
@@ -163,16 +166,16 @@ section-reserved.slf: invalid (1 problem)
       /* SLF012 */ R"(SLF012 bad-compression.slf: section table entry 2 at byte 169: unknown compression 5
 bad-compression.slf: invalid (1 problem)
 )",
-      /* SLF013 */ R"(SLF013 section-misaligned.slf: section table entry 2 at byte 176: offset 1176 is not a multiple of 16
+      /* SLF013 */ R"(SLF013 section-misaligned.slf: section table entry 2 at byte 176: offset 1224 is not a multiple of 16
 section-misaligned.slf: invalid (1 problem)
 )",
-      /* SLF014 */ R"(SLF014 section-out-of-bounds.slf: section table entry 18 at byte 944: bytes [5888, 5888+40) extend past the end of the 1832-byte file
+      /* SLF014 */ R"(SLF014 section-out-of-bounds.slf: section table entry 19 at byte 992: bytes [5952, 5952+40) extend past the end of the 1896-byte file
 section-out-of-bounds.slf: invalid (1 problem)
 )",
-      /* SLF015 */ R"(SLF015 section-overlap.slf: section table entry 3 at byte 224: starts at byte 1168, before the end of section 2 at byte 1200
+      /* SLF015 */ R"(SLF015 section-overlap.slf: section table entry 3 at byte 224: starts at byte 1216, before the end of section 2 at byte 1248
 section-overlap.slf: invalid (1 problem)
 )",
-      /* SLF016 */ R"(SLF016 nonzero-padding.slf: padding before section 1 at byte 1068: padding byte is 0x01, must be 0
+      /* SLF016 */ R"(SLF016 nonzero-padding.slf: padding before section 1 at byte 1116: padding byte is 0x01, must be 0
 nonzero-padding.slf: invalid (1 problem)
 )",
       /* SLF017 */ R"(SLF017 bad-section-id.slf: section table entry 2 at byte 164: object 3 >= object count 1
@@ -181,41 +184,44 @@ bad-section-id.slf: invalid (1 problem)
       /* SLF018 */ R"(SLF018 duplicate-section.slf: section table entry 4 at byte 256: same type, object and plane as section 2
 duplicate-section.slf: invalid (1 problem)
 )",
-      /* SLF019 */ R"(SLF019 section-checksum.slf: section 11 (object 0 plane Y coefficient values) at byte 1680: checksum mismatch (stored 0x009282eb1546a32f, computed 0x3820d47bb868e1e3)
+      /* SLF019 */ R"(SLF019 section-checksum.slf: section 12 (object 0 plane Y coefficient values) at byte 1744: checksum mismatch (stored 0x009282eb1546a32f, computed 0x3820d47bb868e1e3)
 section-checksum.slf: invalid (1 problem)
 )",
-      /* SLF020 */ R"(SLF020 section-too-large.slf: section 10 (object 0 plane Y dictionary) at byte 1376: declares 1099511627776 uncompressed bytes, over the reader's limit of 1073741824
+      /* SLF020 */ R"(SLF020 section-too-large.slf: section 11 (object 0 plane Y dictionary) at byte 1440: declares 1099511627776 uncompressed bytes, over the reader's limit of 1073741824
 section-too-large.slf: invalid (1 problem)
 )",
-      /* SLF021 */ R"(SLF021 decompression-failed.slf: section 10 (object 0 plane Y dictionary) at byte 1376: zstd frame holds 160 bytes, the section declares 100
+      /* SLF021 */ R"(SLF021 decompression-failed.slf: section 11 (object 0 plane Y dictionary) at byte 1440: zstd frame holds 160 bytes, the section declares 100
 decompression-failed.slf: invalid (1 problem)
 )",
       /* SLF022 */ R"(SLF022 missing-section.slf: object 0 plane Y at byte 64: no coefficient values section
 missing-section.slf: invalid (1 problem)
 )",
-      /* SLF023 */ R"(SLF023 unexpected-section.slf: section 9 (object 0 plane Cb coefficient counts) at byte 496: the plane record rules out a coefficient counts section
+      /* SLF023 */ R"(SLF023 unexpected-section.slf: section 10 (object 0 plane Cb coefficient counts) at byte 544: the plane record rules out a coefficient counts section
 unexpected-section.slf: invalid (1 problem)
 )",
-      /* SLF024 */ R"(SLF024 bad-section-size.slf: section 0 (object 0 object info) at byte 976: name of 3 bytes, but the section holds 4 after the record
+      /* SLF024 */ R"(SLF024 bad-section-size.slf: section 0 (object 0 object info) at byte 1024: name of 3 bytes, but the section holds 4 after the record
 bad-section-size.slf: invalid (1 problem)
 )",
-      /* SLF025 */ R"(SLF025 bad-object-info.slf: section 0 (object 0 object info) at byte 980: unknown placement kind 9
+      /* SLF025 */ R"(SLF025 bad-object-info.slf: section 0 (object 0 object info) at byte 1028: unknown placement kind 9
 bad-object-info.slf: invalid (1 problem)
 )",
-      /* SLF026 */ R"(SLF026 bad-plane-info.slf: section 1 (object 0 plane Y plane info) at byte 1072: unknown method 9
+      /* SLF026 */ R"(SLF026 bad-plane-info.slf: section 1 (object 0 plane Y plane info) at byte 1120: unknown method 9
 bad-plane-info.slf: invalid (1 problem)
 )",
-      /* SLF027 */ R"(SLF027 bad-coefficient-counts.slf: section 9 (object 0 plane Y coefficient counts) at byte 1504: counts sum to 14 with largest 3, the plane record says 8 and 3
+      /* SLF027 */ R"(SLF027 bad-coefficient-counts.slf: section 10 (object 0 plane Y coefficient counts) at byte 1568: counts sum to 14 with largest 3, the plane record says 8 and 3
 bad-coefficient-counts.slf: invalid (1 problem)
 )",
-      /* SLF028 */ R"(SLF028 bad-lod-table.slf: section 2 (object 0 plane Y LOD table) at byte 1176: layer 1 starts at coefficient 3, the counts give 4
+      /* SLF028 */ R"(SLF028 bad-lod-table.slf: section 2 (object 0 plane Y LOD table) at byte 1224: layer 1 starts at coefficient 3, the counts give 4
 bad-lod-table.slf: invalid (1 problem)
 )",
-      /* SLF029 */ R"(SLF029 invalid-plane.slf: section 1 (object 0 plane Y plane info) at byte 1072: plane Y: HRDF 0: coefficient 0 is not finite
+      /* SLF029 */ R"(SLF029 invalid-plane.slf: section 1 (object 0 plane Y plane info) at byte 1120: plane Y: HRDF 0: coefficient 0 is not finite
 invalid-plane.slf: invalid (1 problem)
 )",
-      /* SLF030 */ R"(SLF030 limit-exceeded.slf: object 0 at byte 1072: decoding needs about 24189255812220 bytes, over the reader's limit of 4294967296
+      /* SLF030 */ R"(SLF030 limit-exceeded.slf: object 0 at byte 1120: decoding needs about 24189255812252 bytes, over the reader's limit of 4294967296
 limit-exceeded.slf: invalid (1 problem)
+)",
+      /* SLF031 */ R"(SLF031 bad-sample-lookup.slf: section 7 (object 0 sample lookup) at byte 1520: texel (0, 0) names HRDF 6, the object has 5
+bad-sample-lookup.slf: invalid (1 problem)
 )",
   };
   return expected[static_cast<std::size_t>(id) - 1];
@@ -253,9 +259,21 @@ TEST(SlfInfo, GoldenIsValid) {
   EXPECT_EQ(v.out, "golden.slf: valid\n");
   const ToolRun i = slf_info("golden.slf");
   EXPECT_EQ(i.exit_code, 0);
-  EXPECT_NE(i.out.find("golden.slf: .slf 1.0, 1832 bytes, 19 sections, 1 object"), std::string::npos) << i.out;
-  EXPECT_NE(i.out.find("object 0 'tiny': placement texel-grid 4x2"), std::string::npos) << i.out;
+  EXPECT_NE(i.out.find("golden.slf: .slf 1.1, " + std::to_string(kGoldenSlf.size()) + " bytes, 20 sections, 1 object"),
+            std::string::npos)
+      << i.out;
+  EXPECT_NE(i.out.find("object 0 'tiny': placement texel-grid 4x2 (0 vertices), UV set 1, sample lookup of 8 entries (5 with an HRDF);"),
+            std::string::npos)
+      << i.out;
+  EXPECT_NE(i.out.find("  7  sample lookup             0     -"), std::string::npos) << i.out;
   EXPECT_NE(i.out.find("Cb  cpca"), std::string::npos) << i.out;
+  // A 1.0 file: no lookup.
+  write("golden_1_0.slf", to_bytes(kGoldenSlf10));
+  EXPECT_EQ(slf_info("golden_1_0.slf --validate").out, "golden_1_0.slf: valid\n");
+  const ToolRun old = slf_info("golden_1_0.slf");
+  EXPECT_EQ(old.exit_code, 0);
+  EXPECT_NE(old.out.find("golden_1_0.slf: .slf 1.0, 1832 bytes, 19 sections, 1 object"), std::string::npos) << old.out;
+  EXPECT_NE(old.out.find("UV set 1, no sample lookup;"), std::string::npos) << old.out;
 }
 
 TEST(SlfInfo, Json) {
@@ -263,9 +281,14 @@ TEST(SlfInfo, Json) {
   const ToolRun i = slf_info("golden_zstd.slf --json");
   ASSERT_EQ(i.exit_code, 0) << i.out;
   const auto j = nlohmann::json::parse(i.out);
-  EXPECT_EQ(j["header"]["version"], "1.0");
-  EXPECT_EQ(j["sections"].size(), 19u);
+  EXPECT_EQ(j["header"]["version"], "1.1");
+  EXPECT_EQ(j["sections"].size(), 20u);
+  EXPECT_EQ(j["sections"][7]["type"], "sample lookup");
+  EXPECT_EQ(j["sections"][7]["plane"], nullptr);
   EXPECT_EQ(j["objects"][0]["name"], "tiny");
+  EXPECT_EQ(j["objects"][0]["placement"]["lookup"]["present"], true);
+  EXPECT_EQ(j["objects"][0]["placement"]["lookup"]["entries"], 8);
+  EXPECT_EQ(j["objects"][0]["placement"]["lookup"]["mapped"], 5);
   EXPECT_EQ(j["objects"][0]["planes"][0]["method"], "ceob");
   EXPECT_EQ(j["objects"][0]["planes"][0]["lod_layers"], 3);
   EXPECT_EQ(j["objects"][0]["planes"][1]["subsample"], 2);
@@ -278,6 +301,14 @@ TEST(SlfInfo, Json) {
   ASSERT_EQ(d["diagnostics"].size(), 1u);
   EXPECT_EQ(d["diagnostics"][0]["id"], "SLF019");
   EXPECT_EQ(d["diagnostics"][0]["name"], "section-checksum");
+
+  write("golden_1_0.slf", to_bytes(kGoldenSlf10));
+  const ToolRun old = slf_info("golden_1_0.slf --json");
+  ASSERT_EQ(old.exit_code, 0) << old.out;
+  const auto o = nlohmann::json::parse(old.out);
+  EXPECT_EQ(o["header"]["version"], "1.0");
+  EXPECT_EQ(o["objects"][0]["placement"]["lookup"]["present"], false);
+  EXPECT_EQ(o["objects"][0]["placement"]["lookup"]["entries"], 0);
 }
 
 TEST(SlfInfo, ReportsEveryIndependentProblem) {
@@ -288,13 +319,13 @@ TEST(SlfInfo, ReportsEveryIndependentProblem) {
   write("two.slf", b);
   const ToolRun v = slf_info("two.slf --validate");
   EXPECT_EQ(v.exit_code, 1);
-  EXPECT_NE(v.out.find("SLF019 two.slf: section 14 (object 0 plane Cb dictionary)"), std::string::npos) << v.out;
-  EXPECT_NE(v.out.find("SLF019 two.slf: section 18 (object 0 plane Cr coefficient values)"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("SLF019 two.slf: section 15 (object 0 plane Cb dictionary)"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("SLF019 two.slf: section 19 (object 0 plane Cr coefficient values)"), std::string::npos) << v.out;
   EXPECT_NE(v.out.find("two.slf: invalid (2 problems)"), std::string::npos) << v.out;
   // Without --validate, the first problem is an error on stderr.
   const ToolRun i = slf_info("two.slf");
   EXPECT_EQ(i.exit_code, 1);
-  EXPECT_EQ(i.out.rfind("slf-info: error: two.slf: section 14", 0), 0u) << i.out;
+  EXPECT_EQ(i.out.rfind("slf-info: error: two.slf: section 15", 0), 0u) << i.out;
 }
 
 TEST(SlfInfo, ArgumentErrorsExitWith2) {

@@ -1,5 +1,6 @@
-// The reader against the golden v1 bytes and hostile variants of them: truncations, bit flips,
-// lies in counts, offsets and sizes, zstd bombs, unknown features and versions.
+// The reader against the golden bytes (1.1, and the frozen 1.0 ones) and hostile variants of
+// them: truncations, bit flips, lies in counts, offsets and sizes, zstd bombs, unknown features
+// and versions, broken sample lookups.
 #include "slf/slf_reader.h"
 
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include <zstd.h>
 
 #include "golden_slf.h"
+#include "golden_slf_1_0.h"
 #include "slf/decode.h"
 #include "slf_test_util.h"
 
@@ -62,6 +64,34 @@ TEST(SlfGoldenRead, LoadsTheZstdGolden) {
   expect_same_asset(r.value(), tiny_asset());
 }
 
+TEST(SlfGoldenRead, LoadsTheSampleLookup) {
+  auto r = load(golden());
+  ASSERT_TRUE(r) << r.error().message();
+  EXPECT_EQ(r.value().objects[0].placement.lookup, std::vector<std::int32_t>(kTinyLookup.begin(), kTinyLookup.end()));
+  auto file = SlfFile::from_bytes(golden(), "golden.slf");
+  ASSERT_TRUE(file);
+  EXPECT_EQ(file.value().header().minor, 1);
+  const auto i = file.value().find(SectionType::sample_lookup, 0, format::kNoPlane);
+  ASSERT_TRUE(i);
+  EXPECT_EQ(file.value().section_label(*i), "section 7 (object 0 sample lookup)");
+  EXPECT_EQ(file.value().sections()[*i].size, 3u); // 8 entries of bits(5 + 1) = 3 bits
+}
+
+// Format 1.0 files (no sample lookup section) still load, with an empty lookup.
+TEST(SlfGoldenRead, LoadsTheFrozen1_0Goldens) {
+  for (const auto& bytes : {to_bytes(kGoldenSlf10), to_bytes(kGoldenSlf10Zstd)}) {
+    auto file = SlfFile::from_bytes(bytes, "golden_1_0.slf");
+    ASSERT_TRUE(file) << file.error().message();
+    EXPECT_EQ(file.value().header().minor, 0);
+    EXPECT_FALSE(file.value().find(SectionType::sample_lookup, 0, format::kNoPlane));
+    auto r = load_asset(file.value());
+    ASSERT_TRUE(r) << r.error().message();
+    EXPECT_TRUE(r.value().objects[0].placement.lookup.empty());
+    expect_same_asset(r.value(), tiny_asset_1_0());
+    EXPECT_TRUE(validate_file(file.value()).empty());
+  }
+}
+
 TEST(SlfGoldenRead, DecodesLikeTheInMemoryAsset) {
   auto r = load(golden());
   ASSERT_TRUE(r);
@@ -96,7 +126,7 @@ TEST(SlfGoldenRead, MapsTheFileAndGivesAlignedZeroCopyViews) {
   }
   const auto values = f.find(SectionType::coefficient_values, 0, 0);
   ASSERT_TRUE(values);
-  EXPECT_EQ(f.section_label(*values), "section 11 (object 0 plane Y coefficient values)");
+  EXPECT_EQ(f.section_label(*values), "section 12 (object 0 plane Y coefficient values)");
   EXPECT_TRUE(validate_file(path).empty());
   auto asset = load_asset(path);
   ASSERT_TRUE(asset);
@@ -127,7 +157,7 @@ TEST(SlfReadErrors, MessagesNameTheFileTheSectionAndTheOffset) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, id(Diag::section_checksum));
   EXPECT_EQ(r.error().message().rfind(
-                "golden.slf: section 11 (object 0 plane Y coefficient values) at byte " + std::to_string(e.offset) +
+                "golden.slf: section 12 (object 0 plane Y coefficient values) at byte " + std::to_string(e.offset) +
                     ": checksum mismatch", 0),
             0u)
       << r.error().message();
@@ -368,6 +398,99 @@ TEST(SlfHostile, InconsistentPlaneRecords) {
   EXPECT_EQ(failure(bytes), id(Diag::unexpected_section));
 }
 
+// ---- sample lookup (1.1) ----------------------------------------------------------------
+
+// The golden with the object record patched (placement fields) and re-sealed.
+std::vector<std::byte> patch_object_info(std::vector<std::byte> bytes, std::size_t field, auto value) {
+  const std::size_t i = find_section(bytes, SectionType::object_info, format::kNoPlane);
+  format::put(std::span(bytes), entry(bytes, i).offset + field, value);
+  reseal_section(bytes, i);
+  return bytes;
+}
+std::vector<std::byte> as_vertex_placement(std::uint64_t vertices) {
+  auto bytes = patch_object_info(golden(), format::object_field::placement, std::uint8_t{1});
+  return patch_object_info(std::move(bytes), format::object_field::vertex_count, vertices);
+}
+std::vector<std::byte> patch_lookup(std::size_t at, std::uint8_t value) {
+  auto bytes = golden();
+  const std::size_t i = find_section(bytes, SectionType::sample_lookup, format::kNoPlane);
+  bytes[entry(bytes, i).offset + at] = std::byte{value};
+  reseal_section(bytes, i);
+  return bytes;
+}
+
+TEST(SlfLookup, AVertexPlacementOfTheSameCountReadsTheSameEntries) {
+  auto r = load(as_vertex_placement(8));
+  ASSERT_TRUE(r) << r.error().message();
+  EXPECT_EQ(r.value().objects[0].placement.kind, PlacementKind::vertex);
+  EXPECT_EQ(r.value().objects[0].placement.lookup, std::vector<std::int32_t>(kTinyLookup.begin(), kTinyLookup.end()));
+}
+
+TEST(SlfLookup, SizeMustMatchThePlacement) {
+  // 9 vertices need 27 bits: 4 bytes, the section holds 3.
+  auto r = load(as_vertex_placement(9));
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, id(Diag::bad_section_size));
+  EXPECT_NE(r.error().message().find("section 7 (object 0 sample lookup)"), std::string::npos) << r.error().message();
+  EXPECT_NE(r.error().message().find("9 vertices"), std::string::npos) << r.error().message();
+  // A 2x2 grid: 4 entries, 12 bits, 2 bytes.
+  EXPECT_EQ(failure(patch_object_info(golden(), format::object_field::height, std::uint32_t{1})), id(Diag::bad_section_size));
+  // 7 vertices fit the 3 bytes, but the last (the golden's 8th entry, HRDF 4) is then unused bits.
+  EXPECT_EQ(failure(as_vertex_placement(7)), id(Diag::nonzero_padding));
+}
+
+TEST(SlfLookup, EntriesMustNameAnHrdfOfTheObject) {
+  // Entry 0's 3 bits: 6 = index 5, one past the object's 5 HRDFs; 7 = index 6.
+  for (std::uint8_t v : {std::uint8_t{6}, std::uint8_t{7}}) {
+    auto bytes = golden();
+    const std::size_t i = find_section(bytes, SectionType::sample_lookup, format::kNoPlane);
+    const auto first = static_cast<std::uint8_t>(bytes[entry(bytes, i).offset]);
+    auto r = load(patch_lookup(0, static_cast<std::uint8_t>((first & ~7u) | v)));
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, id(Diag::bad_sample_lookup));
+    EXPECT_NE(r.error().message().find("texel (0, 0) names HRDF " + std::to_string(v - 1) + ", the object has 5"), std::string::npos)
+        << r.error().message();
+  }
+}
+
+TEST(SlfLookup, APlacementWithoutEntriesCannotHaveALookup) {
+  EXPECT_EQ(failure(patch_object_info(golden(), format::object_field::width, std::uint32_t{0})), id(Diag::bad_sample_lookup));
+  EXPECT_EQ(failure(as_vertex_placement(0)), id(Diag::bad_sample_lookup));
+}
+
+TEST(SlfLookup, HugePlacementsAreRefusedBeforeAllocating) {
+  EXPECT_EQ(failure(as_vertex_placement(std::uint64_t{1} << 40)), id(Diag::limit_exceeded));
+  EXPECT_EQ(failure(patch_object_info(patch_object_info(golden(), format::object_field::width, std::uint32_t{0xFFFFFFFF}),
+                                      format::object_field::height, std::uint32_t{0xFFFFFFFF})),
+            id(Diag::limit_exceeded));
+  // Without the lookup section the placement's size means nothing to the reader.
+  auto r = load(patch_object_info(to_bytes(kGoldenSlf10), format::object_field::vertex_count, std::uint64_t{1} << 40));
+  EXPECT_TRUE(r) << r.error().message();
+}
+
+TEST(SlfLookup, IsAnObjectSection) {
+  auto bytes = golden();
+  const std::size_t i = find_section(bytes, SectionType::sample_lookup, format::kNoPlane);
+  auto e = entry(bytes, i);
+  e.plane = 0;
+  set_entry(bytes, i, e);
+  reseal_header(bytes);
+  EXPECT_EQ(failure(bytes), id(Diag::bad_section_id));
+}
+
+TEST(SlfLookup, AReaderThatSkipsTheSectionSeesNoLookup) {
+  // What a 1.0 reader does with it: an unknown type, bounds-checked and skipped.
+  auto bytes = golden();
+  const std::size_t i = find_section(bytes, SectionType::sample_lookup, format::kNoPlane);
+  auto e = entry(bytes, i);
+  e.type = 1000;
+  set_entry(bytes, i, e);
+  reseal_header(bytes);
+  auto r = load(bytes);
+  ASSERT_TRUE(r) << r.error().message();
+  expect_same_asset(r.value(), tiny_asset_1_0());
+}
+
 } // namespace
 } // namespace slf::testing
 
@@ -375,7 +498,8 @@ namespace slf::testing {
 namespace {
 
 // The fuzzer's seed corpus (tests/fuzz, CTest fuzz.seeds): the goldens and a few variants that
-// reach deeper paths (an unknown section, a newer minor version). Skipped unless asked for.
+// reach deeper paths (an unknown section, a newer minor version, a 1.0 file without a sample
+// lookup, a vertex placement's lookup). Skipped unless asked for.
 TEST(SlfFuzzSeeds, Write) {
   const char* dir = std::getenv("SLF_FUZZ_CORPUS");
   if (!dir) GTEST_SKIP() << "SLF_FUZZ_CORPUS not set";
@@ -386,8 +510,10 @@ TEST(SlfFuzzSeeds, Write) {
   };
   write("golden.slf", golden());
   write("golden_zstd.slf", golden_zstd());
+  write("golden_1_0.slf", to_bytes(kGoldenSlf10));
+  write("vertex_lookup.slf", as_vertex_placement(8));
   auto minor = golden();
-  format::put(std::span(minor), format::header_field::minor, std::uint16_t{1});
+  format::put(std::span(minor), format::header_field::minor, std::uint16_t{format::kMinorVersion + 1});
   reseal_header(minor);
   write("minor.slf", minor);
   auto sections = raw_sections(golden());

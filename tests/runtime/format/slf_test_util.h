@@ -3,6 +3,7 @@
 // checksums so that a fixture reaches the check it is meant for.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -21,12 +22,15 @@ inline float tiny_value(std::size_t j) { return static_cast<float>(static_cast<i
 
 // One object, three planes covering the layout's variants: Y is CEOB with per-HRDF counts
 // (including an HRDF with none) and packed positions; Cb is CPCA at half resolution (uniform
-// counts, implicit indices); Cr is SH (one cluster, no dictionary).
+// counts, implicit indices); Cr is SH (one cluster, no dictionary). Its 4x2 texel grid has a
+// sample lookup (format 1.1) with uncovered texels (-1) and a covered last texel: 8 entries of
+// 3 bits (5 HRDFs + none), 3 bytes.
+inline constexpr std::array<std::int32_t, 8> kTinyLookup{0, -1, 1, 2, -1, 3, -1, 4};
 inline SlfAsset tiny_asset() {
   SlfAsset a;
   SlfObject& o = a.objects.emplace_back();
   o.name = "tiny";
-  o.placement = {PlacementKind::texel_grid, 4, 2, 0, 1};
+  o.placement = {PlacementKind::texel_grid, 4, 2, 0, 1, {kTinyLookup.begin(), kTinyLookup.end()}};
   o.bake = {4, 2, 16, 7, 10.0};
   std::size_t v = 0;
 
@@ -84,6 +88,13 @@ inline SlfAsset tiny_asset() {
   o.planes[2].params = {2, 0, 4, 0.0};
   o.planes[2].metrics = {36.0, 31.0, 0.03125, 40};
   o.rgb = {35.0, 30.5, 0.0625, 123 + 45 + 40};
+  return a;
+}
+
+// The tiny asset as format 1.0 stored it (golden_slf_1_0.h): no sample lookup.
+inline SlfAsset tiny_asset_1_0() {
+  SlfAsset a = tiny_asset();
+  a.objects[0].placement.lookup.clear();
   return a;
 }
 

@@ -37,7 +37,24 @@ const RawSlf& small_sphere() {
   return slf;
 }
 
-SlfObject encode_object(Method method, bool subsample_chroma) {
+// Placements of the small sphere's n HRDFs with a sample lookup. Vertex: n + 3 vertices, three
+// unused (-1), the HRDFs in reverse order. Texel grid: a 9 x 8 grid (more texels than HRDFs),
+// every HRDF on one texel and the others uncovered (-1), as ObjectSamples::lookup has them.
+Placement vertex_lookup(std::size_t n) {
+  Placement p{PlacementKind::vertex, 0, 0, n + 3, 0, {}};
+  for (std::size_t i = 0; i < n; ++i) p.lookup.push_back(static_cast<std::int32_t>(n - 1 - i));
+  p.lookup.insert(p.lookup.begin() + 2, -1);
+  p.lookup.insert(p.lookup.begin() + 5, -1);
+  p.lookup.push_back(-1);
+  return p;
+}
+Placement texel_lookup(std::size_t n) {
+  Placement p{PlacementKind::texel_grid, 9, 8, 0, 1, std::vector<std::int32_t>(72, -1)};
+  for (std::size_t i = 0; i < n; ++i) p.lookup[(i * 5 + 1) % 72] = static_cast<std::int32_t>(i); // 5 and 72 coprime
+  return p;
+}
+
+SlfObject encode_object(Method method, bool subsample_chroma, Placement placement = {}) {
   SlfEncodeParams params;
   params.method = method;
   params.clusters = 2;
@@ -49,8 +66,9 @@ SlfObject encode_object(Method method, bool subsample_chroma) {
   params.planes[1].subsample_2x = params.planes[2].subsample_2x = subsample_chroma;
   params.options.threads = 1;
   const EncodedSlf e = encode_slf(small_sphere(), params);
-  return make_slf_object(fmt::format("sphere_{}", method_name(method)), e, params,
-                         {PlacementKind::vertex, 0, 0, small_sphere().n, 0}, {8, 8, 4, 1, small_sphere().peak});
+  if (placement == Placement{}) placement = {PlacementKind::vertex, 0, 0, small_sphere().n, 0, {}};
+  return make_slf_object(fmt::format("sphere_{}", method_name(method)), e, params, placement,
+                         {8, 8, 4, 1, small_sphere().peak});
 }
 
 void expect_decodes_identically(const SlfAsset& a, const SlfAsset& b) {
@@ -73,6 +91,8 @@ TEST_P(SlfRoundTrip, WriteThenReadIsLossless) {
   SlfAsset asset;
   asset.objects.push_back(encode_object(GetParam(), false));
   asset.objects.push_back(encode_object(GetParam(), true)); // subsampled chroma
+  asset.objects.push_back(encode_object(GetParam(), false, vertex_lookup(small_sphere().n)));
+  asset.objects.push_back(encode_object(GetParam(), true, texel_lookup(small_sphere().n)));
   const auto path = work_dir(fmt::format("roundtrip_{}", method_name(GetParam()))) / "asset.slf";
   write_slf(path, asset);
   auto back = load_asset(path);
@@ -98,6 +118,104 @@ TEST(SlfWriter, EveryCompressionModeReadsBackTheSameAsset) {
     ASSERT_TRUE(back) << back.error().message();
     expect_same_asset(back.value(), asset);
   }
+}
+
+TEST(SlfWriterLookup, TexelAndVertexLookupsRoundTripInEveryCompressionMode) {
+  SlfAsset asset;
+  asset.objects.push_back(encode_object(Method::ceob, false, texel_lookup(small_sphere().n)));
+  asset.objects.push_back(encode_object(Method::cpca, false, vertex_lookup(small_sphere().n)));
+  asset.objects.push_back(encode_object(Method::sh, false)); // none
+  for (auto mode : {SectionCompression::none, SectionCompression::zstd, SectionCompression::automatic}) {
+    const auto bytes = serialize_slf(asset, {.compression = mode});
+    auto file = SlfFile::from_bytes(bytes, "mem.slf");
+    ASSERT_TRUE(file) << file.error().message();
+    EXPECT_EQ(file.value().header().minor, format::kMinorVersion);
+    EXPECT_TRUE(file.value().find(format::SectionType::sample_lookup, 0, format::kNoPlane));
+    EXPECT_TRUE(file.value().find(format::SectionType::sample_lookup, 1, format::kNoPlane));
+    EXPECT_FALSE(file.value().find(format::SectionType::sample_lookup, 2, format::kNoPlane)) << "written only when non-empty";
+    auto back = load_asset(file.value());
+    ASSERT_TRUE(back) << back.error().message();
+    expect_same_asset(back.value(), asset);
+    EXPECT_EQ(back.value().objects[0].placement, asset.objects[0].placement);
+    EXPECT_EQ(back.value().objects[1].placement.lookup, vertex_lookup(small_sphere().n).lookup);
+    EXPECT_TRUE(back.value().objects[2].placement.lookup.empty());
+    EXPECT_TRUE(validate_file(file.value()).empty());
+  }
+}
+
+TEST(SlfWriterLookup, PackedAtTheWidthOfNPlusOne) {
+  // 49 HRDFs + none: 6 bits; 72 texels: 54 bytes. Sections are in table order: the lookup
+  // comes right before the object's first cluster map.
+  ASSERT_EQ(small_sphere().n, 49u);
+  SlfAsset asset;
+  asset.objects.push_back(encode_object(Method::cpca, false, texel_lookup(small_sphere().n)));
+  const auto bytes = serialize_slf(asset, {.compression = SectionCompression::none});
+  auto file = SlfFile::from_bytes(bytes, "mem.slf");
+  ASSERT_TRUE(file);
+  const auto i = file.value().find(format::SectionType::sample_lookup, 0, format::kNoPlane);
+  ASSERT_TRUE(i);
+  EXPECT_EQ(file.value().sections()[*i].size, 54u);
+  EXPECT_EQ(file.value().find(format::SectionType::cluster_map, 0, 0), *i + 1);
+  const auto view = file.value().section(*i);
+  ASSERT_TRUE(view);
+  const auto& lookup = asset.objects[0].placement.lookup;
+  for (std::size_t t = 0; t < lookup.size(); ++t)
+    EXPECT_EQ(static_cast<std::int32_t>(format::unpack_bits(view.value(), t, 6)) - 1, lookup[t]) << "texel " << t;
+}
+
+TEST(SlfWriterLookup, AutomaticCompressionPacksALargelyUncoveredGrid) {
+  SlfAsset a = tiny_asset();
+  Placement& p = a.objects[0].placement;
+  p.width = p.height = 64; // 4096 texels, 5 covered
+  p.lookup.assign(4096, -1);
+  for (std::int32_t i = 0; i < 5; ++i) p.lookup[static_cast<std::size_t>(1000 + 3 * i)] = i;
+  const auto bytes = serialize_slf(a);
+  auto file = SlfFile::from_bytes(bytes, "mem.slf");
+  ASSERT_TRUE(file);
+  const auto i = file.value().find(format::SectionType::sample_lookup, 0, format::kNoPlane);
+  ASSERT_TRUE(i);
+  EXPECT_EQ(file.value().sections()[*i].compression, format::Compression::zstd);
+  EXPECT_EQ(file.value().sections()[*i].size, 4096u * 3 / 8);
+  auto back = load_asset(file.value());
+  ASSERT_TRUE(back) << back.error().message();
+  expect_same_asset(back.value(), a);
+}
+
+TEST(SlfWriterLookup, RefusesALookupThatDoesNotFit) {
+  auto refused = [](const SlfAsset& a, const std::string& what) {
+    try {
+      serialize_slf(a);
+      ADD_FAILURE() << "expected std::invalid_argument for " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  SlfAsset a = tiny_asset();
+  a.objects[0].placement.lookup.pop_back();
+  refused(a, "object 0 'tiny': sample lookup has 7 entries, the placement (texel grid 4x2) needs 8");
+  a = tiny_asset();
+  a.objects[0].placement.kind = PlacementKind::vertex;
+  a.objects[0].placement.vertex_count = 9;
+  refused(a, "object 0 'tiny': sample lookup has 8 entries, the placement (9 vertices) needs 9");
+  a = tiny_asset();
+  a.objects[0].placement.lookup[3] = 5;
+  refused(a, "object 0 'tiny': sample lookup entry 3 is 5, outside [-1, 5)");
+  a = tiny_asset();
+  a.objects[0].placement.lookup[6] = -2;
+  refused(a, "object 0 'tiny': sample lookup entry 6 is -2, outside [-1, 5)");
+  a = tiny_asset();
+  a.objects[0].planes[2].encoded.cluster_of.push_back(0); // Cr with a sixth HRDF
+  refused(a, "object 0 'tiny': sample lookup: the planes hold 5, 5 and 6 HRDFs");
+  // The same asset without a lookup is the format's business no longer (the plane is invalid).
+  a.objects[0].placement.lookup.clear();
+  EXPECT_THROW(serialize_slf(a), std::invalid_argument);
+  // A vertex placement of the same count stores the same entries.
+  a = tiny_asset();
+  a.objects[0].placement.kind = PlacementKind::vertex;
+  a.objects[0].placement.vertex_count = 8;
+  auto back = load_asset(SlfFile::from_bytes(serialize_slf(a), "v.slf").value());
+  ASSERT_TRUE(back) << back.error().message();
+  expect_same_asset(back.value(), a);
 }
 
 TEST(SlfWriter, IsDeterministic) {
@@ -213,7 +331,7 @@ TEST(SlfMeasure, DISABLED_Fig4SectionSizes) {
       for (auto& p : params.planes) p.codec.k = p.codec.t; // CPCA: t components, as at equal coefficients
     const EncodedSlf e = encode_slf(slf, params);
     SlfAsset asset;
-    asset.objects.push_back(make_slf_object(slf.name, e, params, {PlacementKind::vertex, 0, 0, slf.n, 0}, {32, 16, 0, 1, slf.peak}));
+    asset.objects.push_back(make_slf_object(slf.name, e, params, {PlacementKind::vertex, 0, 0, slf.n, 0, {}}, {32, 16, 0, 1, slf.peak}));
     const auto raw = serialize_slf(asset, {.compression = SectionCompression::none});
     const auto z = serialize_slf(asset, {.compression = SectionCompression::zstd});
     const auto aut = serialize_slf(asset);

@@ -29,7 +29,9 @@ enum class SectionCompression {
 // dictionaries and 5-15 % on fp16 coefficient values (their mantissas are close to noise), and
 // those are the sections a GPU streamer uploads straight from the mapping; so they stay raw.
 // Cluster maps, counts, LOD tables and records shrink by 50-70 %, exemplar ids by ~15 %,
-// packed indices by ~7 % (below the threshold, so raw).
+// packed indices by ~7 % (below the threshold, so raw). The sample lookup is treated like a
+// cluster map: a runtime expands it once into its own index texture or buffer rather than
+// mapping it, so it is compressed whenever that pays (its runs of uncovered texels do).
 inline constexpr double kAutomaticMinSaving = 0.125;
 
 struct SlfWriteOptions {
@@ -41,7 +43,9 @@ struct SlfWriteOptions {
 // cannot be stored losslessly: a plane that fails slf::validate(), a dictionary value or
 // coefficient that is not exactly an fp16 value (round with round_to_fp16() first, or encode
 // with EncodeOptions::round_to_fp16), a NaN metric, parameter or peak, an unknown placement
-// kind, or counts beyond the format's 32-bit fields. SlfObject::rgb.bytes is not stored (the
+// kind, counts beyond the format's 32-bit fields, or a non-empty Placement::lookup whose size
+// is not the placement's (width * height texels, or vertex_count) or with an entry outside
+// [-1, n) (or planes that disagree on n). SlfObject::rgb.bytes is not stored (the
 // reader derives it as the sum of the planes' bytes).
 std::vector<std::byte> serialize_slf(const SlfAsset& asset, const SlfWriteOptions& options = {});
 
