@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -182,6 +183,55 @@ Raw raw_embree(const EmbreeScene& g, std::size_t count, int threads) {
   return out;
 }
 
+// Raw Embree time for exactly the rays a bake traced (EmbreeScene::record_rays, recorded in
+// the bake's order on one thread): each query replayed with its own origin, direction, tmin,
+// tmax and type through bare rtcIntersect1 / rtcOccluded1 with the same incoherent context
+// flag, in contiguous chunks over `threads` workers. Returns seconds (the best of 3 passes, as
+// a raw rate should be).
+double replay_seconds(const EmbreeScene& g, const std::vector<RecordedRay>& rays, int threads) {
+  auto* scene = static_cast<RTCScene>(g.native_scene());
+  constexpr std::size_t kChunk = 1 << 12;
+  const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
+  tbb::task_arena arena(threads);
+  std::vector<unsigned> hits(chunks, 0);
+  double best = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 3; ++pass) {
+    const auto t0 = Clock::now();
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ch) {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+        unsigned h = 0;
+        const std::size_t end = std::min(rays.size(), (ch + 1) * kChunk);
+        for (std::size_t i = ch * kChunk; i < end; ++i) {
+          const RecordedRay& q = rays[i];
+          RTCRay r{};
+          r.org_x = q.origin.x, r.org_y = q.origin.y, r.org_z = q.origin.z;
+          r.dir_x = q.direction.x, r.dir_y = q.direction.y, r.dir_z = q.direction.z;
+          r.tnear = q.tmin;
+          r.tfar = q.tmax;
+          r.mask = 0xFFFFFFFFu;
+          if (q.occluded) {
+            rtcOccluded1(scene, &ctx, &r);
+            h += r.tfar < 0.0f;
+          } else {
+            RTCRayHit rh{};
+            rh.ray = r;
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(scene, &ctx, &rh);
+            h += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+          }
+        }
+        hits[ch] = h;
+      });
+    });
+    best = std::min(best, seconds_since(t0));
+  }
+  return best;
+}
+
 double rmse(const RawSlf& a, const RawSlf& ref) {
   const auto& x = a.plane(PlaneId::y).values;
   const auto& y = ref.plane(PlaneId::y).values;
@@ -199,16 +249,30 @@ double mean_y(const RawSlf& a) {
 struct Run {
   std::string label;
   double seconds = 0.0, rmse = 0.0, mean = 0.0;
+  double raw_seconds = 0.0; // the same rays replayed through bare Embree
   BakeStats stats;
 };
 
-Run run(const Rig& rig, const ObjectSamples& pts, const BakeParams& p, const RawSlf* ref, std::string label) {
+Run run(const Rig& rig, const ObjectSamples& pts, const BakeParams& p, const RawSlf* ref, std::string label,
+        bool replay = false) {
   Run r;
   r.label = std::move(label);
   const RawSlf slf = bake_slf(rig.geometry, rig.lights, pts, p, {}, &r.stats);
   r.seconds = r.stats.seconds;
   r.mean = mean_y(slf);
   if (ref != nullptr) r.rmse = rmse(slf, *ref);
+  if (replay) {
+    // Record the same bake's rays (one thread: the points' order; the rays themselves do not
+    // depend on the thread count) in an untimed run, then time them in bare Embree.
+    std::vector<RecordedRay> rays;
+    rays.reserve(r.stats.intersect_rays + r.stats.occluded_rays);
+    BakeParams one = p;
+    one.threads = 1;
+    rig.geometry.record_rays(&rays);
+    (void)bake_slf(rig.geometry, rig.lights, pts, one);
+    rig.geometry.record_rays(nullptr);
+    r.raw_seconds = replay_seconds(rig.geometry, rays, p.threads);
+  }
   return r;
 }
 
@@ -243,6 +307,7 @@ struct Options {
   double alpha = 0.05;
   std::string duck = "/work/shared/data/gltf-samples/Duck/glTF/Duck.gltf";
   bool skip_duck = false;
+  std::string only; // "per_direction" or "shared_incident": only those runs, no reference (profiling)
 };
 
 void bench_scene(const std::string& name, const Rig& rig, const Options& o) {
@@ -259,6 +324,28 @@ void bench_scene(const std::string& name, const Rig& rig, const Options& o) {
   BakeParams base;
   base.cell_strata = o.strata;
   base.threads = o.threads;
+  if (!o.only.empty()) {
+    // Profiling: the settings of one mode back to back, nothing else.
+    const auto t = Clock::now();
+    for (int rep = 0; rep < 4; ++rep) {
+      if (o.only == "per_direction")
+        for (int paths : {1, 2, 4, 8, 16}) {
+          BakeParams p = base;
+          p.mode = BakeMode::per_direction;
+          p.direction_paths = paths;
+          run(rig, pts, p, nullptr, "");
+        }
+      else
+        for (const auto& [n, g] : {std::pair{64, 1}, {256, 1}, {256, 4}}) {
+          BakeParams p = base;
+          p.incident_samples = n;
+          p.guided_samples = g;
+          run(rig, pts, p, nullptr, "");
+        }
+    }
+    fmt::print("{}: {:.2f} s\n", o.only, seconds_since(t));
+    return;
+  }
   BakeParams ref_p = base;
   ref_p.mode = BakeMode::per_direction;
   ref_p.cell_strata = o.ref_strata;
@@ -274,21 +361,21 @@ void bench_scene(const std::string& name, const Rig& rig, const Options& o) {
     BakeParams p = base;
     p.mode = BakeMode::per_direction;
     p.direction_paths = paths;
-    pd.push_back(run(rig, pts, p, &ref, fmt::format("per_direction paths {}", paths)));
+    pd.push_back(run(rig, pts, p, &ref, fmt::format("per_direction paths {}", paths), true));
   }
   const std::vector<std::pair<int, int>> shared{{64, 1}, {256, 1}, {256, 4}, {1024, 4}, {1024, 16}};
   for (const auto& [n, g] : shared) {
     BakeParams p = base;
     p.incident_samples = n;
     p.guided_samples = g;
-    si.push_back(run(rig, pts, p, &ref, fmt::format("shared_incident N {} guided {}", n, g)));
+    si.push_back(run(rig, pts, p, &ref, fmt::format("shared_incident N {} guided {}", n, g), true));
   }
 
   const Raw raw = raw_embree(rig.geometry, o.raw_rays, o.threads);
   fmt::print("raw Embree, random rays, {} threads: rtcIntersect1 {:.2f} Mrays/s, rtcOccluded1 {:.2f} Mrays/s\n",
              o.threads, raw.intersect_per_s * 1e-6, raw.occluded_per_s * 1e-6);
-  fmt::print("{:<34} {:>8} {:>9} {:>9} {:>10} {:>9} {:>10} {:>12}\n", "setting", "time s", "RMSE(Y)", "mean(Y)",
-             "Mrays", "Mrays/s", "/raw", "PD time/SI");
+  fmt::print("{:<34} {:>8} {:>9} {:>9} {:>10} {:>9} {:>10} {:>10} {:>12}\n", "setting", "time s", "RMSE(Y)",
+             "mean(Y)", "Mrays", "Mrays/s", "/replay", "/random", "PD time/SI");
   for (const auto* list : {&pd, &si})
     for (const Run& r : *list) {
       const double rays = static_cast<double>(r.stats.intersect_rays + r.stats.occluded_rays);
@@ -301,12 +388,15 @@ void bench_scene(const std::string& name, const Rig& rig, const Options& o) {
         const double t = per_direction_time_at(pd, r.rmse, extra);
         ratio = fmt::format("{:.2f}{}", t / r.seconds, extra ? "*" : "");
       }
-      fmt::print("{:<34} {:>8.3f} {:>9.5f} {:>9.5f} {:>10.2f} {:>9.2f} {:>10.3f} {:>12}\n", r.label, r.seconds, r.rmse,
-                 r.mean, rays * 1e-6, rays / r.seconds * 1e-6, raw_time / r.seconds, ratio);
+      fmt::print("{:<34} {:>8.3f} {:>9.5f} {:>9.5f} {:>10.2f} {:>9.2f} {:>10.3f} {:>10.3f} {:>12}\n", r.label, r.seconds,
+                 r.rmse, r.mean, rays * 1e-6, rays / r.seconds * 1e-6, r.raw_seconds / r.seconds, raw_time / r.seconds,
+                 ratio);
     }
-  fmt::print("(/raw: the bake's rays/s over raw Embree's for the same intersect/occluded mix, i.e. the share of the\n"
-             " bake's wall time that the same rays would take in bare rtcIntersect1/rtcOccluded1; PD time/SI:\n"
-             " per_direction's time interpolated at that RMSE over shared_incident's time, * = extrapolated)\n");
+  fmt::print("(/replay: the bake's rays/s over bare Embree's for exactly the bake's rays (recorded, replayed in\n"
+             " order through rtcIntersect1/rtcOccluded1), i.e. the share of the bake's wall time that its rays take\n"
+             " in Embree alone; /random: the same against the random-ray rates above for the same intersect/occluded\n"
+             " counts; PD time/SI: per_direction's time interpolated at that RMSE over shared_incident's time,\n"
+             " * = extrapolated)\n");
 }
 
 } // namespace
@@ -323,6 +413,8 @@ int main(int argc, char** argv) {
   app.add_option("--alpha", o.alpha, "GGX alpha of the Figure 4 sphere")->check(CLI::Range(0.001, 1.0));
   app.add_option("--duck", o.duck, "The heavier glTF sample");
   app.add_flag("--skip-duck", o.skip_duck, "Only the Figure 4 scene");
+  app.add_option("--only", o.only, "Profiling: run only this mode's settings (4 times), no reference or table")
+      ->check(CLI::IsMember({"per_direction", "shared_incident"}));
   CLI11_PARSE(app, argc, argv);
 
   const auto t0 = Clock::now();

@@ -39,6 +39,20 @@ float offset_distance(glm::vec3 p) {
   return kOffsetScale * std::max(1.0f, m);
 }
 
+// normalize(cross(p1 - p0, p2 - p0)), +z for a degenerate triangle (SurfaceHit::geometric_normal).
+glm::vec3 face_normal(const Primitive& prim, std::size_t i0, std::size_t i1, std::size_t i2) {
+  const glm::vec3 ng = glm::cross(prim.positions[i1] - prim.positions[i0], prim.positions[i2] - prim.positions[i0]);
+  const float len = glm::length(ng);
+  return len > 0.0f ? ng / len : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
+// Every bake ray is incoherent (hemisphere samples from scattered points): tell Embree so once
+// per query instead of its default, coherent-stream assumption.
+void init_context(RTCIntersectContext& context) {
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+}
+
 } // namespace
 
 // Embree reports errors through a C callback, and an exception must not unwind through
@@ -48,6 +62,15 @@ struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<std::pair<int, int>> geometry; // geomID -> (mesh, primitive)
+  // geomID -> the primitive and its triangles' unit geometric normals, so that a hit does not
+  // walk Scene::meshes or recompute a cross product and a square root.
+  struct Geometry {
+    const Primitive* prim = nullptr;
+    std::vector<glm::vec3> face_normals;
+  };
+  std::vector<Geometry> geometries;
+  std::vector<RecordedRay>* recorder = nullptr;
+  std::mutex record_mutex;
   std::mutex mutex;
   std::string last_error;
 
@@ -159,6 +182,12 @@ EmbreeScene::EmbreeScene(const Scene& scene) : scene_(&scene), impl_(std::make_u
       if (id != impl_->geometry.size())
         throw std::runtime_error("embree: " + prim.name + ": unexpected geometry id " + std::to_string(id));
       impl_->geometry.emplace_back(static_cast<int>(mi), static_cast<int>(pi));
+      Impl::Geometry g;
+      g.prim = &prim;
+      g.face_normals.resize(prim.triangle_count());
+      for (std::size_t t = 0; t < g.face_normals.size(); ++t)
+        g.face_normals[t] = face_normal(prim, prim.indices[3 * t], prim.indices[3 * t + 1], prim.indices[3 * t + 2]);
+      impl_->geometries.push_back(std::move(g));
     }
   }
   rtcCommitScene(impl_->scene);
@@ -167,8 +196,11 @@ EmbreeScene::EmbreeScene(const Scene& scene) : scene_(&scene), impl_(std::make_u
 
 EmbreeScene::~EmbreeScene() = default;
 
-SurfaceHit EmbreeScene::point(int mesh, int primitive, std::uint32_t triangle, glm::vec2 b) const {
-  const Primitive& prim = scene_->meshes[static_cast<std::size_t>(mesh)].primitives[static_cast<std::size_t>(primitive)];
+namespace {
+
+// The hit data of barycentrics b on `triangle` of `prim`, given its unit geometric normal.
+SurfaceHit interpolate(const Primitive& prim, int mesh, int primitive, std::uint32_t triangle, glm::vec2 b,
+                       glm::vec3 geometric_normal) {
   const std::size_t i0 = prim.indices[3 * triangle], i1 = prim.indices[3 * triangle + 1],
                     i2 = prim.indices[3 * triangle + 2];
   const float w0 = 1.0f - b.x - b.y, w1 = b.x, w2 = b.y;
@@ -181,9 +213,7 @@ SurfaceHit EmbreeScene::point(int mesh, int primitive, std::uint32_t triangle, g
   h.barycentric = b;
   h.material = prim.material;
   h.position = lerp3(prim.positions);
-  const glm::vec3 ng = glm::cross(prim.positions[i1] - prim.positions[i0], prim.positions[i2] - prim.positions[i0]);
-  const float len = glm::length(ng);
-  h.geometric_normal = len > 0.0f ? ng / len : glm::vec3(0.0f, 0.0f, 1.0f);
+  h.geometric_normal = geometric_normal;
   const glm::vec3 n = lerp3(prim.normals);
   const float nlen = glm::length(n);
   h.normal = nlen > 0.0f ? n / nlen : h.geometric_normal;
@@ -198,9 +228,24 @@ SurfaceHit EmbreeScene::point(int mesh, int primitive, std::uint32_t triangle, g
   return h;
 }
 
+} // namespace
+
+SurfaceHit EmbreeScene::point(int mesh, int primitive, std::uint32_t triangle, glm::vec2 b) const {
+  const Primitive& prim = scene_->meshes[static_cast<std::size_t>(mesh)].primitives[static_cast<std::size_t>(primitive)];
+  return interpolate(prim, mesh, primitive, triangle, b,
+                     face_normal(prim, prim.indices[3 * triangle], prim.indices[3 * triangle + 1],
+                                 prim.indices[3 * triangle + 2]));
+}
+
+void EmbreeScene::record_rays(std::vector<RecordedRay>* sink) const { impl_->recorder = sink; }
+
 std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray) const {
+  if (impl_->recorder != nullptr) {
+    const std::lock_guard lock(impl_->record_mutex);
+    impl_->recorder->push_back({ray.origin, ray.direction, ray.tmin, ray.tmax, false});
+  }
   RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+  init_context(context);
   RTCRayHit rh{};
   rh.ray.org_x = ray.origin.x;
   rh.ray.org_y = ray.origin.y;
@@ -217,14 +262,19 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray) const {
   ++tls_ray_counts.intersect;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   const auto [mesh, primitive] = impl_->geometry[rh.hit.geomID];
-  SurfaceHit h = point(mesh, primitive, rh.hit.primID, {rh.hit.u, rh.hit.v});
+  const Impl::Geometry& g = impl_->geometries[rh.hit.geomID];
+  SurfaceHit h = interpolate(*g.prim, mesh, primitive, rh.hit.primID, {rh.hit.u, rh.hit.v}, g.face_normals[rh.hit.primID]);
   h.t = rh.ray.tfar;
   return h;
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {
+  if (impl_->recorder != nullptr) {
+    const std::lock_guard lock(impl_->record_mutex);
+    impl_->recorder->push_back({ray.origin, ray.direction, ray.tmin, ray.tmax, true});
+  }
   RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+  init_context(context);
   RTCRay r{};
   r.org_x = ray.origin.x;
   r.org_y = ray.origin.y;

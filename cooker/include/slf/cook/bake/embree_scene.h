@@ -71,6 +71,15 @@ struct RayCounts {
 };
 RayCounts thread_ray_counts();
 
+// One query as EmbreeScene::intersect / ::occluded received it, for benchmarks that replay a
+// bake's exact rays through bare rtcIntersect1 / rtcOccluded1 (the same scene and ray mix).
+struct RecordedRay {
+  glm::vec3 origin{0.0f};
+  glm::vec3 direction{0.0f};
+  float tmin = 0.0f, tmax = 0.0f;
+  bool occluded = false; // an occluded() query, else intersect()
+};
+
 class EmbreeScene {
 public:
   // Builds and commits the scene. Throws std::invalid_argument naming the primitive if a
@@ -90,6 +99,11 @@ public:
   // The hit data of the point with barycentrics (u, v) on a triangle, as intersect() returns
   // it (t = 0): light sampling on emissive triangles uses it. Preconditions: valid indices.
   SurfaceHit point(int mesh, int primitive, std::uint32_t triangle, glm::vec2 barycentric) const;
+
+  // While `sink` is non-null every intersect() / occluded() call on any thread appends its
+  // query to it (under a lock: for benchmarks only, it serialises the queries). Not to be
+  // changed while queries run.
+  void record_rays(std::vector<RecordedRay>* sink) const; // const: it changes no query result
 
   const Scene& scene() const { return *scene_; }
   // The committed RTCScene, as void* so that this header does not include Embree's: for
