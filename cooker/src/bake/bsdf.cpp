@@ -114,6 +114,42 @@ bool Bsdf::has_smooth() const {
          (fresnel != Fresnel::None && !mirror);
 }
 
+namespace {
+
+// eval and pdf of one (wo, wi) pair with the lobe choice at wo given: the GGX half vector and
+// D(h) are computed once for both. The arithmetic is eval's and pdf's own, operation for
+// operation (ggx_eval; fig4::ggx_vndf_pdf = G1(wo) D(h) / (4 wo.z) for wo.h > 0), so the
+// results are bit-identical to calling them separately.
+Spectrum eval_pdf_at(const Bsdf& b, const LobeChoice& p, glm::vec3 wo, glm::vec3 wi, float& pdf) {
+  pdf = 0.0f;
+  if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return Spectrum(0.0f);
+  Spectrum f = b.lambert * kInvPi;
+  if (b.coupled_rs < 1.0f && max_component(b.coupled) > 0.0f) {
+    const double fall = fig4::diffuse_falloff(wi.z) * fig4::diffuse_falloff(wo.z);
+    f += b.coupled * (kCoupledNorm * (1.0f - b.coupled_rs) * static_cast<float>(fall));
+  }
+  pdf = p.diffuse * wi.z * kInvPi;
+  const bool rough = b.fresnel != Bsdf::Fresnel::None && !b.mirror;
+  const bool spec_pdf = p.specular > 0.0f && !b.mirror;
+  if (!rough && !spec_pdf) return f;
+  const glm::dvec3 o = to_d(wo), i = to_d(wi);
+  const glm::dvec3 sum = i + o; // ggx_vndf_pdf adds wi + wo; ggx_eval wo + wi: the same sum
+  const double len = glm::length(sum);
+  if (!(len > 0.0)) return f;
+  const glm::dvec3 h = sum / len;
+  const double d = fig4::ggx_d(h.z, b.alpha);
+  if (rough) {
+    const double g = fig4::smith_g2(i.z, o.z, b.alpha);
+    const double scale = d * g / (4.0 * i.z * o.z);
+    f += b.specular_fresnel(static_cast<float>(glm::dot(i, h))) * static_cast<float>(scale);
+  }
+  if (spec_pdf && glm::dot(o, h) > 0.0)
+    pdf += p.specular * static_cast<float>(fig4::smith_g1(o.z, b.alpha) * d / (4.0 * o.z));
+  return f;
+}
+
+} // namespace
+
 Spectrum Bsdf::eval(glm::vec3 wo, glm::vec3 wi) const {
   if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return Spectrum(0.0f);
   Spectrum f = lambert * kInvPi;
@@ -132,6 +168,14 @@ float Bsdf::pdf(glm::vec3 wo, glm::vec3 wi) const {
   if (p.specular > 0.0f && !mirror)
     pdf += p.specular * static_cast<float>(fig4::ggx_vndf_pdf(to_d(wo), to_d(wi), alpha));
   return pdf;
+}
+
+Spectrum Bsdf::eval_pdf(glm::vec3 wo, glm::vec3 wi, float& pdf_out) const {
+  if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) {
+    pdf_out = 0.0f;
+    return Spectrum(0.0f);
+  }
+  return eval_pdf_at(*this, choose_lobes(*this, wo.z), wo, wi, pdf_out);
 }
 
 std::optional<BsdfSample> Bsdf::sample(glm::vec3 wo, glm::vec2 u, float u_lobe) const {
@@ -154,9 +198,9 @@ std::optional<BsdfSample> Bsdf::sample(glm::vec3 wo, glm::vec2 u, float u_lobe) 
     s.wi = cosine_hemisphere(u);
   }
   if (!(s.wi.z > 0.0f)) return std::nullopt;
-  s.pdf = pdf(wo, s.wi);
+  const Spectrum f = eval_pdf_at(*this, p, wo, s.wi, s.pdf);
   if (!(s.pdf > 0.0f)) return std::nullopt;
-  s.weight = eval(wo, s.wi) * (s.wi.z / s.pdf);
+  s.weight = f * (s.wi.z / s.pdf);
   return s;
 }
 

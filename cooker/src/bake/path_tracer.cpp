@@ -35,14 +35,31 @@ PathTracer::PathTracer(const EmbreeScene& geometry, const Lights& lights, PathTr
     : geometry_(&geometry), lights_(&lights), settings_(settings) {
   if (settings.max_bounces < 0 || settings.russian_roulette_bounces < 0)
     throw std::invalid_argument("path tracer: max_bounces and russian_roulette_bounces must be >= 0");
+  const Scene& scene = geometry.scene();
+  materials_.resize(scene.materials.size());
+  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    MaterialCache& c = materials_[i];
+    c.constant = !m.base_color_texture.present() && !m.metallic_roughness_texture.present() &&
+                 !m.normal_texture.present() && !m.emissive_texture.present() && !m.specular_texture.present() &&
+                 !m.specular_color_texture.present();
+    if (!c.constant) continue;
+    const MaterialInputs in{};
+    c.bsdf = evaluate_material(m, scene.images, in);
+    c.emitted = emitted_radiance(m, scene.images, in);
+  }
 }
 
 ShadingPoint PathTracer::shading_point(const SurfaceHit& hit, glm::vec3 w_o) const {
   const Scene& scene = geometry_->scene();
   const Material& m = scene.materials[static_cast<std::size_t>(hit.material)];
+  const MaterialCache& cache = materials_[static_cast<std::size_t>(hit.material)];
+  // A material without textures evaluates to the same Bsdf everywhere COLOR_0 is 1 (the
+  // cached value is evaluate_material's own result, so nothing changes but the time).
+  const bool cached = cache.constant && hit.color == glm::vec4(1.0f);
   const MaterialInputs in{hit.uv, hit.color};
   ShadingPoint sp;
-  sp.frame = shading_frame(m, scene.images, in, hit.frame(), hit.has_tangent);
+  sp.frame = cached ? hit.frame() : shading_frame(m, scene.images, in, hit.frame(), hit.has_tangent);
   sp.geometric_normal = hit.geometric_normal;
   const bool front = glm::dot(w_o, hit.geometric_normal) >= 0.0f;
   if (!front) {
@@ -51,8 +68,8 @@ ShadingPoint PathTracer::shading_point(const SurfaceHit& hit, glm::vec3 w_o) con
     sp.frame.n = -sp.frame.n;
     sp.frame.b = -sp.frame.b;
   }
-  sp.bsdf = evaluate_material(m, scene.images, in);
-  if (front || m.double_sided) sp.emitted = emitted_radiance(m, scene.images, in);
+  sp.bsdf = cached ? cache.bsdf : evaluate_material(m, scene.images, in);
+  if (front || m.double_sided) sp.emitted = cached ? cache.emitted : emitted_radiance(m, scene.images, in);
   return sp;
 }
 
@@ -64,23 +81,23 @@ Spectrum PathTracer::radiance(const Ray& ray, Rng& rng) const {
   const glm::vec3 w_o = -glm::normalize(ray.direction);
   if (!hit) return lights_->environment(-w_o);
   const ShadingPoint sp = shading_point(*hit, w_o);
-  return sp.emitted + reflected(*hit, w_o, rng);
+  return sp.emitted + reflected(*hit, w_o, sp, rng);
 }
 
 Spectrum PathTracer::outgoing_radiance(const SurfaceHit& hit, glm::vec3 w_o, Rng& rng, int samples) const {
   if (samples < 1) throw std::invalid_argument("outgoing_radiance: samples must be >= 1");
   const ShadingPoint sp = shading_point(hit, w_o);
   Spectrum sum(0.0f);
-  for (int i = 0; i < samples; ++i) sum += reflected(hit, w_o, rng);
+  for (int i = 0; i < samples; ++i) sum += reflected(hit, w_o, sp, rng);
   return sp.emitted + sum / static_cast<float>(samples);
 }
 
-Spectrum PathTracer::reflected(const SurfaceHit& first, glm::vec3 w_o, Rng& rng) const {
+Spectrum PathTracer::reflected(const SurfaceHit& first, glm::vec3 w_o, const ShadingPoint& first_sp, Rng& rng) const {
   Spectrum L(0.0f);
   Spectrum beta(1.0f);
   SurfaceHit hit = first;
   glm::vec3 wo = w_o;
-  ShadingPoint sp = shading_point(hit, wo);
+  ShadingPoint sp = first_sp;
   // `bounce` is the number of reflections of the paths that leave this vertex.
   for (int bounce = 1; bounce <= settings_.max_bounces; ++bounce) {
     const glm::vec3 wo_local = sp.frame.to_local(wo);
@@ -92,12 +109,13 @@ Spectrum PathTracer::reflected(const SurfaceHit& first, glm::vec3 w_o, Rng& rng)
       if (const auto ls = lights_->sample(hit.position, sp.frame.n, u);
           ls && glm::dot(ls->wi, sp.geometric_normal) > 0.0f) {
         const glm::vec3 wi_local = sp.frame.to_local(ls->wi);
-        const Spectrum f = sp.bsdf.eval(wo_local, wi_local);
+        float bsdf_pdf = 0.0f;
+        const Spectrum f = sp.bsdf.eval_pdf(wo_local, wi_local, bsdf_pdf);
         const Ray shadow = spawn_ray(hit, ls->wi, ls->distance);
         // Spherical lights are not in the Embree scene: they block shadow rays too.
         if (!is_black(f) && !is_black(ls->radiance) && !lights_->spheres_occlude(shadow, ls->sphere) &&
             !geometry_->occluded(shadow)) {
-          const float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, sp.bsdf.pdf(wo_local, wi_local));
+          const float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, bsdf_pdf);
           L += beta * f * ls->radiance * (wi_local.z * w / ls->pdf);
         }
       }

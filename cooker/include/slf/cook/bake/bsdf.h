@@ -96,6 +96,9 @@ struct Bsdf {
   // Solid-angle density with which sample() returns a non-delta wi (the lobe mixture). 0
   // where eval is 0 by the horizon rule.
   float pdf(glm::vec3 wo, glm::vec3 wi) const;
+  // eval(wo, wi), with pdf(wo, wi) stored in `pdf` (the half vector, D and the lobe choice
+  // computed once; bit-identical to the two calls).
+  Spectrum eval_pdf(glm::vec3 wo, glm::vec3 wi, float& pdf) const;
   // Draws wi for wo (wo.z > 0) from u in [0,1)^2 and u_lobe in [0,1) (lobe choice): cosine
   // hemisphere for the diffuse terms, the GGX distribution of visible normals (Heitz 2018)
   // or the mirror for the specular lobe, chosen with probabilities proportional to the

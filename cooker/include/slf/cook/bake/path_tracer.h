@@ -22,6 +22,8 @@
 // threads at once, each with its own Rng.
 #pragma once
 
+#include <vector>
+
 #include <glm/vec3.hpp>
 
 #include "slf/cook/bake/bsdf.h"
@@ -64,12 +66,21 @@ public:
   const PathTracerSettings& settings() const { return settings_; }
 
 private:
-  // Reflected radiance (not emission) at `hit` towards w_o along one path.
-  Spectrum reflected(const SurfaceHit& hit, glm::vec3 w_o, Rng& rng) const;
+  // Reflected radiance (not emission) at `hit` towards w_o along one path; `sp` is
+  // shading_point(hit, w_o).
+  Spectrum reflected(const SurfaceHit& hit, glm::vec3 w_o, const ShadingPoint& sp, Rng& rng) const;
 
   const EmbreeScene* geometry_;
   const Lights* lights_;
   PathTracerSettings settings_;
+  // Per material: whether it reads no texture (then its Bsdf and emission do not depend on the
+  // hit's UVs, only on COLOR_0), and those values for COLOR_0 = 1, evaluated once.
+  struct MaterialCache {
+    bool constant = false;
+    Bsdf bsdf;
+    Spectrum emitted{0.0f};
+  };
+  std::vector<MaterialCache> materials_;
 };
 
 // Veach's power heuristic with exponent 2 for a sample drawn with density pa against pb.
