@@ -6,8 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <vector>
+
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 #include <glm/geometric.hpp>
 
@@ -18,6 +23,33 @@ namespace slf::cook::detail {
 namespace {
 
 constexpr float kInvPi = std::numbers::inv_pi_v<float>;
+
+// Four float lanes (GCC/Clang vector extensions; SSE on x86-64). The inner loops over the pool
+// run on these: the arithmetic of each lane is the scalar formula's, in the same order (the
+// ISO dialect contracts nothing into FMAs), so element-wise results equal the scalar ones;
+// sums are kept per lane and added in a fixed order at the end, independent of threads.
+typedef float v4f __attribute__((vector_size(16)));
+typedef int v4i __attribute__((vector_size(16)));
+constexpr std::size_t kLanes = 4;
+
+inline v4f splat(float x) { return v4f{x, x, x, x}; }
+inline v4f load4(const float* p) {
+  v4f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline v4f select(v4i m, v4f a, v4f b) { return m ? a : b; }
+inline v4f vsqrt(v4f x) {
+#if defined(__SSE__)
+  return _mm_sqrt_ps(x);
+#else
+  v4f r;
+  for (std::size_t l = 0; l < kLanes; ++l) r[l] = std::sqrt(x[l]);
+  return r;
+#endif
+}
+inline v4f vmax0(v4f x) { return select(x > splat(0.0f), x, splat(0.0f)); }
+inline float hsum(v4f v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 
 // Uniform float in [0, 1): a double from Rng can round up to 1.0f.
 float uniform_float(Rng& rng) {
@@ -119,6 +151,30 @@ struct SpecularKernel {
     const float len2 = glm::dot(t, t);
     const float den = t.x * t.x + t.y * t.y + a2 * t.z * t.z;
     return den > 0.0f ? a2 * len2 * len2 * kInvPi / (den * den) : 0.0f;
+  }
+
+  // d() on four lanes: the same operations in the same order.
+  v4f d4(v4f tx, v4f ty, v4f tz) const {
+    const v4f len2 = tx * tx + ty * ty + tz * tz;
+    const v4f den = tx * tx + ty * ty + splat(a2) * tz * tz;
+    const v4i ok = den > splat(0.0f);
+    const v4f safe = select(ok, den, splat(1.0f));
+    return select(ok, splat(a2) * len2 * len2 * splat(kInvPi) / (safe * safe), splat(0.0f));
+  }
+
+  // The conductor Fresnel of one channel on four lanes (fresnel_at's formulas).
+  v4f conductor4(int ch, v4f c) const {
+    const v4f cos2 = c * c, sin2 = splat(1.0f) - cos2;
+    const v4f t0 = splat(eta2[ch]) - splat(k2[ch]) - sin2;
+    const v4f a2pb2 = vsqrt(vmax0(t0 * t0 + splat(4.0f * eta2k2[ch])));
+    const v4f t1 = a2pb2 + cos2;
+    const v4f a = vsqrt(vmax0(splat(0.5f) * (a2pb2 + t0)));
+    const v4f t2 = splat(2.0f) * c * a;
+    const v4f rs = (t1 - t2) / (t1 + t2);
+    const v4f t3 = cos2 * a2pb2 + sin2 * sin2;
+    const v4f t4 = t2 * sin2;
+    const v4f rp = rs * (t3 - t4) / (t3 + t4);
+    return splat(0.5f) * (rp + rs);
   }
 
   Spectrum fresnel_at(float c) const {
@@ -296,8 +352,11 @@ void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& h
   // element-wise and vectorises), then each sample's weight
   //   W = cos [L_e* / (N_c p_c + N_l p_l + sum_g p_g) + L_r* / (N_c p_c + sum_g p_g)]
   // (the balance heuristic; a delta light sample: L cos / (N_l P_select)).
+  // Structure-of-arrays copies padded to whole lanes (padding: wi = +z, weight 0, which adds
+  // exactly nothing below).
   const std::size_t n_pool = pool.size();
-  std::vector<float> px(n_pool), py(n_pool), pz(n_pool), mix(n_pool);
+  const std::size_t n_pad = (n_pool + kLanes - 1) / kLanes * kLanes;
+  std::vector<float> px(n_pad, 0.0f), py(n_pad, 0.0f), pz(n_pad, 1.0f), mix(n_pad, 0.0f);
   for (std::size_t i = 0; i < n_pool; ++i) {
     px[i] = pool[i].wi.x;
     py[i] = pool[i].wi.y;
@@ -306,12 +365,16 @@ void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& h
   }
   const SpecularKernel kernel(bsdf);
   for (std::size_t g = 0; g < gscale.size(); ++g) {
-    const float wx = gx[g], wy = gy[g], wz = gz[g], sc = gscale[g];
-    for (std::size_t i = 0; i < n_pool; ++i) mix[i] += sc * kernel.d(glm::vec3(px[i] + wx, py[i] + wy, pz[i] + wz));
+    const v4f wx = splat(gx[g]), wy = splat(gy[g]), wz = splat(gz[g]), sc = splat(gscale[g]);
+    for (std::size_t i = 0; i < n_pad; i += kLanes) {
+      const v4f m = load4(&mix[i]) + sc * kernel.d4(load4(&px[i]) + wx, load4(&py[i]) + wy, load4(&pz[i]) + wz);
+      std::memcpy(&mix[i], &m, sizeof m);
+    }
   }
-  std::vector<Spectrum> weight(n_pool, Spectrum(0.0f));
+  std::vector<float> wr(n_pad, 0.0f), wgr(n_pad, 0.0f), wb(n_pad, 0.0f);
   Spectrum sum_w(0.0f), sum_fall_w(0.0f);
-  std::vector<float> lam_i(n_pool), fall_i(n_pool);
+  // lam1_i = 1 + Lambda(wi): G2's denominator is lam1_i + Lambda(wo).
+  std::vector<float> lam1_i(n_pad, 1.0f);
   for (std::size_t i = 0; i < n_pool; ++i) {
     const Pooled& s = pool[i];
     Spectrum w(0.0f);
@@ -323,26 +386,31 @@ void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& h
       if (di > 0.0f && !is_black(s.reflected)) w += s.reflected / di;
       w *= s.wi.z;
     }
-    weight[i] = w;
-    fall_i[i] = static_cast<float>(fig4::diffuse_falloff(s.wi.z));
-    lam_i[i] = rough_specular ? lambda(s.wi.z, bsdf.alpha) : 0.0f;
+    wr[i] = w.x;
+    wgr[i] = w.y;
+    wb[i] = w.z;
+    const float fall = static_cast<float>(fig4::diffuse_falloff(s.wi.z));
+    lam1_i[i] = 1.0f + (rough_specular ? lambda(s.wi.z, bsdf.alpha) : 0.0f);
     sum_w += w;
-    sum_fall_w += fall_i[i] * w;
+    sum_fall_w += fall * w;
   }
 
   // Per cell. The diffuse terms are separable in (wi, w_o) (Lambert is constant; f_AS is
   // k (1 - (1 - wi.z/2)^5)(1 - (1 - wo.z/2)^5), Ashikhmin & Shirley 2000, Eq. 5), so every
   // sample is applied at every stratum for O(1) per cell. The specular term is not: every
-  // pooled sample is evaluated at every stratum (the float kernel, no ray, no Bsdf call).
-  // Evaluating each sample at one randomly chosen stratum instead costs strata times less and
-  // is unbiased, but where the lobe is narrower than a stratum it is heavy-tailed (a sample
-  // lands in the lobe of the chosen stratum only rarely, with a large weight): measured, the
-  // mean over 8 seeds came out 9-14% low for alpha 0.05 on 4 x 4 strata.
+  // pooled sample is evaluated at every stratum (the float kernel on four lanes, no ray, no
+  // Bsdf call). Evaluating each sample at one randomly chosen stratum instead costs strata
+  // times less and is unbiased, but where the lobe is narrower than a stratum it is
+  // heavy-tailed (a sample lands in the lobe of the chosen stratum only rarely, with a large
+  // weight): measured, the mean over 8 seeds came out 9-14% low for alpha 0.05 on 4 x 4 strata.
+  // Schlick: F = f0 + (f90 - f0) m^5 with m = 1 - cos_d, so the sums are taken of the weight
+  // times the kernel (A) and times m^5 (B), and the colour is f0 A + (f90 - f0) B.
   const bool coupled = bsdf.coupled_rs < 1.0f && std::max(bsdf.coupled.x, std::max(bsdf.coupled.y, bsdf.coupled.z)) > 0.0f;
   const Spectrum coupled_k = coupled ? bsdf.coupled * (28.0f / (23.0f * std::numbers::pi_v<float>) * (1.0f - bsdf.coupled_rs))
                                      : Spectrum(0.0f);
   const Spectrum lambert_k = bsdf.lambert * kInvPi;
   const float inv_strata = 1.0f / static_cast<float>(strata);
+  const bool schlick = kernel.fresnel == Bsdf::Fresnel::Schlick;
   std::vector<float> lam_o(cell_dirs);
   for (int c = 0; c < n_cells; ++c) {
     const glm::vec3* w_cell = wo.data() + static_cast<std::size_t>(c) * cell_dirs;
@@ -356,21 +424,40 @@ void bake_point_shared_incident(const PointBakeContext& ctx, const SurfaceHit& h
     Spectrum L = sp.emitted + delta_part[static_cast<std::size_t>(c)] +
                  (lambert_k * sum_w * valid + coupled_k * sum_fall_w * fall_o) * inv_strata;
     if (rough_specular && valid > 0.0f) {
-      Spectrum spec(0.0f);
+      v4f ar = splat(0.0f), ag = ar, ab = ar, br = ar, bg = ar, bb = ar;
       for (std::size_t st = 0; st < cell_dirs; ++st) {
         const glm::vec3 w = w_cell[st];
         if (!(w.z > 0.0f)) continue;
-        const float lo = lam_o[st], inv_4wz = 0.25f / w.z;
-        for (std::size_t i = 0; i < n_pool; ++i) {
-          const glm::vec3 wi(px[i], py[i], pz[i]);
-          const glm::vec3 t = wi + w;
-          const float len2 = glm::dot(t, t);
-          if (!(len2 > 0.0f)) continue;
-          const float cos_d = std::clamp(glm::dot(wi, t) / std::sqrt(len2), 0.0f, 1.0f);
-          const float scale = kernel.d(t) * inv_4wz / ((1.0f + lam_i[i] + lo) * wi.z);
-          spec += kernel.fresnel_at(cos_d) * weight[i] * scale;
+        const v4f wx = splat(w.x), wy = splat(w.y), wz = splat(w.z), lo = splat(lam_o[st]),
+                  a2_4pi_wz = splat(kernel.a2 * kInvPi * 0.25f / w.z), a2 = splat(kernel.a2);
+        for (std::size_t i = 0; i < n_pad; i += kLanes) {
+          const v4f ix = load4(&px[i]), iy = load4(&py[i]), iz = load4(&pz[i]);
+          const v4f tx = ix + wx, ty = iy + wy, tz = iz + wz;
+          const v4f xy2 = tx * tx + ty * ty, z2 = tz * tz;
+          const v4f len2 = xy2 + z2;
+          // D(t) = a2 |t|^4 / (pi den^2) (SpecularKernel::d) times G2 / (4 wi.z wo.z), with
+          // G2 = 1 / (1 + Lambda_i + Lambda_o), as one quotient; 0 where t = 0.
+          const v4f den = xy2 + a2 * z2;
+          const v4i ok = den > splat(0.0f);
+          const v4f safe = select(ok, den, splat(1.0f));
+          const v4f scale = select(ok, a2_4pi_wz * len2 * len2 / (safe * safe * (load4(&lam1_i[i]) + lo) * iz),
+                                   splat(0.0f));
+          const v4f cos_raw = (ix * tx + iy * ty + iz * tz) / vsqrt(select(ok, len2, splat(1.0f)));
+          const v4f cos_d = select(cos_raw > splat(0.0f), select(cos_raw < splat(1.0f), cos_raw, splat(1.0f)), splat(0.0f));
+          const v4f sr = load4(&wr[i]) * scale, sg = load4(&wgr[i]) * scale, sb = load4(&wb[i]) * scale;
+          if (schlick) {
+            const v4f m = splat(1.0f) - cos_d, m2 = m * m, m5 = m2 * m2 * m;
+            ar += sr, ag += sg, ab += sb;
+            br += sr * m5, bg += sg * m5, bb += sb * m5;
+          } else {
+            ar += kernel.conductor4(0, cos_d) * sr;
+            ag += kernel.conductor4(1, cos_d) * sg;
+            ab += kernel.conductor4(2, cos_d) * sb;
+          }
         }
       }
+      Spectrum spec(hsum(ar), hsum(ag), hsum(ab));
+      if (schlick) spec = kernel.f0 * spec + (Spectrum(kernel.f90) - kernel.f0) * Spectrum(hsum(br), hsum(bg), hsum(bb));
       L += spec * inv_strata;
     }
     cells[static_cast<std::size_t>(c)] = L;
