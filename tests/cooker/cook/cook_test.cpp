@@ -137,6 +137,26 @@ TEST_F(CookTest, EveryMethodCooksAnAssetThatDecodesToTheEncodersReconstruction) 
       if (s.methods[m] != Method::sh) {
         EXPECT_GE(enc.lod[1].rgb.rmse, enc.lod[0].rgb.rmse * (1 - 1e-6));
       }
+      for (int p = 0; p < 3; ++p) {
+        const EncodedPlane& e = object.planes[p].encoded;
+        const std::size_t kept = enc.lod[1].coefficients[p];
+        double dropped = 0.0;
+        for (std::size_t i = 0; i < e.n(); ++i)
+          for (std::size_t j = e.coefficient_offset[i]; j < e.coefficient_offset[i + 1]; ++j) {
+            const std::size_t rank = j - e.coefficient_offset[i];
+            // CEOB and K-SVD store each HRDF's coefficients by descending magnitude (LOD order).
+            if ((s.methods[m] == Method::ceob || s.methods[m] == Method::ksvd) && rank > 0)
+              EXPECT_LE(std::abs(e.coefficients[j].value), std::abs(e.coefficients[j - 1].value));
+            if (rank >= kept) dropped += double(e.coefficients[j].value) * e.coefficients[j].value;
+          }
+        // CEOB's exemplars are orthonormal, so (Parseval) cutting a level adds exactly the
+        // squares of the dropped coefficients to the error; fp16 pairs are orthonormal to
+        // about 1e-3.
+        if (s.methods[m] == Method::ceob) {
+          const double sse0 = enc.lod[0].planes[p].sum_squared_error, sse1 = enc.lod[1].planes[p].sum_squared_error;
+          EXPECT_NEAR(sse1, sse0 + dropped, 0.01 * (sse0 + dropped) + 1e-9) << "object " << o << " plane " << p;
+        }
+      }
     }
   }
 }
