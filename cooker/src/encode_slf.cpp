@@ -34,9 +34,10 @@ auto for_plane(int p, F&& f) {
 
 } // namespace
 
-SlfClusters cluster_slf(const RawSlf& slf, const SlfEncodeParams& params) {
+SlfClusters cluster_slf(const RawSlf& slf, const SlfEncodeParams& params, const PlaneHook& before_plane) {
   SlfClusters out;
   for (int p = 0; p < 3; ++p) {
+    if (before_plane) before_plane(p);
     HrdfPlane storage;
     const HrdfPlane& source = source_plane(slf.planes[p], params.planes[p], storage);
     out[p] = for_plane(p, [&] {
@@ -48,12 +49,14 @@ SlfClusters cluster_slf(const RawSlf& slf, const SlfEncodeParams& params) {
   return out;
 }
 
-EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params, const SlfClusters& clusters) {
+EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params, const SlfClusters& clusters,
+                      const PlaneHook& before_plane) {
   const auto start = Clock::now();
   const Codec& codec = codec_for(params.method);
   EncodedSlf out;
   std::array<HrdfPlane, 3> decoded;
   for (int p = 0; p < 3; ++p) {
+    if (before_plane) before_plane(p);
     const HrdfPlane& full = slf.planes[p];
     PlaneParams pp = params.planes[p];
     pp.codec.peak = slf.peak;

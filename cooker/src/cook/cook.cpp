@@ -301,7 +301,7 @@ CookReport cook_scene(const CookSettings& settings, const CookProgress& progress
     // Clusters depend on tau, subsampling and seed only: any job of this object gives them.
     const auto job = std::find_if(jobs.begin(), jobs.end(), [&](const Job& j) { return j.object == o; });
     try {
-      w.clusters = cluster_slf(w.raw, job->params);
+      w.clusters = cluster_slf(w.raw, job->params, [&](int) { step("cluster", w.samples.name, cluster_done, cluster_total); });
     } catch (const std::invalid_argument& e) {
       throw CookError(CookErrorKind::invalid_arguments, scene_file, fmt::format("object '{}'", w.samples.name), e.what());
     }
@@ -352,7 +352,8 @@ CookReport cook_scene(const CookSettings& settings, const CookProgress& progress
     } else {
       EncodedSlf encoded;
       try {
-        encoded = encode_slf(w.raw, j.params, w.clusters);
+        // Per plane, a chance to cancel: a large object's encoding takes a while.
+        encoded = encode_slf(w.raw, j.params, w.clusters, [&](int) { step("encode", item, i, jobs.size()); });
       } catch (const std::invalid_argument& e) {
         throw CookError(CookErrorKind::invalid_arguments, scene_file, fmt::format("object '{}'", w.samples.name), e.what());
       }

@@ -290,9 +290,17 @@ TEST_F(CookTest, FailuresAndCancelsLeaveExistingOutputsIntact) {
   CookSettings changed = s;
   changed.sparsity = {4, 2, 2};
   for (const char* stop : {"bake", "cluster", "encode", "write"}) {
-    EXPECT_THROW(cook_scene(changed, [&](const CookProgressInfo& p) { return !(p.stage == stop && p.done > 0); }),
+    // The first report that names an item: inside the first object's bake, before the first
+    // plane of clustering and encoding, after the first staged file.
+    std::size_t reports = 0;
+    EXPECT_THROW(cook_scene(changed,
+                            [&](const CookProgressInfo& p) {
+                              if (p.stage == stop && !p.item.empty()) ++reports;
+                              return reports == 0;
+                            }),
                  CookCancelled)
         << stop;
+    EXPECT_EQ(reports, 1u) << stop;
     EXPECT_EQ(bytes_of(dir_ / "out" / "scene.slf"), slf) << stop;
     EXPECT_EQ(bytes_of(dir_ / "out" / "scene.gltf"), gltf) << stop;
     for (const auto& e : fs::directory_iterator(dir_ / "out"))

@@ -83,3 +83,17 @@ foreach(method ceob cpca sh ksvd)
     message(FATAL_ERROR "no cooked glTF for ${method}")
   endif()
 endforeach()
+
+# Ctrl-C: SIGINT a long cook; it exits 130 and leaves the existing outputs and no temporaries.
+file(SHA256 "${WORK_DIR}/content/cornell_metals.ceob.slf" before)
+execute_process(COMMAND sh -c "\"$0\" \"$1\" -o \"$2\" --method ceob,cpca,sh,ksvd --resolution 64 --spp 1024 --quiet & pid=$!; sleep 1; kill -INT $pid; wait $pid"
+                        "${SLF_COOK}" "${content}" "${WORK_DIR}/content"
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 130 OR NOT err MATCHES "cancelled; no output written")
+  message(FATAL_ERROR "SIGINT: exit ${rc}, expected 130\nstdout: ${out}\nstderr: ${err}")
+endif()
+file(SHA256 "${WORK_DIR}/content/cornell_metals.ceob.slf" after)
+file(GLOB temporaries "${WORK_DIR}/content/.*tmp*")
+if(NOT before STREQUAL after OR temporaries)
+  message(FATAL_ERROR "a cancelled cook changed an output or left temporaries: ${temporaries}")
+endif()

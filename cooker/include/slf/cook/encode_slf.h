@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "slf/cook/encode_plane.h"
@@ -42,12 +43,16 @@ struct EncodedSlf {
 // subsampling and options.seed, not on the method, so a cook clusters an object once and
 // encodes it with every method from the same ids.
 using SlfClusters = std::array<std::vector<std::uint32_t>, 3>;
-SlfClusters cluster_slf(const RawSlf& slf, const SlfEncodeParams& params);
+// `before_plane`, when set, is called with 0, 1, 2 before each plane's work: a caller that
+// wants to cancel throws from it (the cook's Ctrl-C), and nothing half-done escapes.
+using PlaneHook = std::function<void(int plane)>;
+SlfClusters cluster_slf(const RawSlf& slf, const SlfEncodeParams& params, const PlaneHook& before_plane = {});
 
 // Encodes every plane of `slf` from `clusters` (cluster_slf's, for the same params; ignored by
 // codecs that do not cluster); each plane's CodecParams::peak is set from slf.peak. Throws
 // std::invalid_argument for bad parameters (naming the plane).
-EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params, const SlfClusters& clusters);
+EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params, const SlfClusters& clusters,
+                      const PlaneHook& before_plane = {});
 // cluster_slf, then encode_slf (EncodedSlf::seconds counts both).
 EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params);
 
