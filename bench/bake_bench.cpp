@@ -1,9 +1,13 @@
 // slf-bake-bench: the bake's performance goals as one table measured in one run (issue 3,
 // "Benchmark"; never a timed test):
 //   (a) rays per second of the bake (BakeStats' counts of EmbreeScene::intersect / ::occluded
-//       over the bake's wall time) against raw rtcIntersect1 / rtcOccluded1 throughput on the
-//       same BVH with random rays (origins uniform in the scene's bounds, directions uniform on
-//       the sphere), on the same number of threads;
+//       over the bake's wall time, fastest of 3 identical runs) against bare rtcIntersect1 /
+//       rtcOccluded1 on the same BVH for the same rays: each bake's queries are recorded
+//       (EmbreeScene::record_rays) and replayed in order with their own origins, directions,
+//       ranges and query types ("/replay", the same scene and ray mix); for comparison also
+//       against the throughput of random rays (origins uniform in the scene's bounds,
+//       directions uniform on the sphere, unbounded) for the same intersect/occluded counts
+//       ("/random"), on the same number of threads;
 //   (b) bake time of shared_incident against per_direction at equal RMSE(Y) to a high-sample
 //       per_direction reference: per_direction is run at several path counts, its
 //       (log RMSE, log time) curve interpolated (or extrapolated with its least-squares
@@ -257,8 +261,15 @@ Run run(const Rig& rig, const ObjectSamples& pts, const BakeParams& p, const Raw
         bool replay = false) {
   Run r;
   r.label = std::move(label);
-  const RawSlf slf = bake_slf(rig.geometry, rig.lights, pts, p, {}, &r.stats);
-  r.seconds = r.stats.seconds;
+  // The fastest of three identical bakes (bit-identical results): the runs are milliseconds
+  // long on a shared machine, where one run alone is mostly noise.
+  RawSlf slf;
+  r.seconds = std::numeric_limits<double>::infinity();
+  for (int rep = 0; rep < 3; ++rep) {
+    BakeStats stats;
+    slf = bake_slf(rig.geometry, rig.lights, pts, p, {}, &stats);
+    if (stats.seconds < r.seconds) r.seconds = stats.seconds, r.stats = stats;
+  }
   r.mean = mean_y(slf);
   if (ref != nullptr) r.rmse = rmse(slf, *ref);
   if (replay) {
