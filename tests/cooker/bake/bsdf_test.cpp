@@ -149,6 +149,28 @@ TEST(BakeBsdf, SamplingMatchesPdf) {
   }
 }
 
+// eval_pdf shares the half vector, D and the lobe choice between f and the density; it must
+// be bit-identical to eval and pdf called separately (the path tracer's results rely on it),
+// including below the horizon, at grazing angles and for the mirror's smooth part.
+TEST(BakeBsdf, EvalPdfEqualsEvalAndPdfBitForBit) {
+  std::vector<Named> bsdfs = test_bsdfs();
+  bsdfs.push_back({"mirror gold", conductor_bsdf(Spectrum(0.143f, 0.374f, 1.442f), Spectrum(3.983f, 2.385f, 1.603f), 0.1f, true)});
+  Rng rng(77);
+  const auto u = [&] { return static_cast<float>(rng.uniform()); };
+  for (const Named& b : bsdfs)
+    for (int i = 0; i < 2000; ++i) {
+      const glm::vec3 wo = direction(i % 7 == 0 ? 1e-4f : 2.0f * u() - 0.2f, 6.2831853f * u());
+      const glm::vec3 wi = direction(i % 11 == 0 ? 1e-4f : 2.0f * u() - 0.2f, 6.2831853f * u());
+      const glm::vec3 wo_n = glm::normalize(wo), wi_n = glm::normalize(wi);
+      float pdf = -1.0f;
+      const Spectrum f = b.bsdf.eval_pdf(wo_n, wi_n, pdf);
+      const Spectrum f_ref = b.bsdf.eval(wo_n, wi_n);
+      const float pdf_ref = b.bsdf.pdf(wo_n, wi_n);
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(f[c], f_ref[c]) << b.name << " sample " << i;
+      ASSERT_EQ(pdf, pdf_ref) << b.name << " sample " << i;
+    }
+}
+
 TEST(BakeBsdf, CoupledGlossyMatchesTheFig4Brdf) {
   // Coupled diffuse + white Schlick GGX is the synthetic Figure 4 scene's BRDF
   // (fig4_scene.h), written independently there in double precision.

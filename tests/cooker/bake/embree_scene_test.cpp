@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -51,6 +52,29 @@ TEST(BakeEmbree, IntersectReturnsInterpolatedHitData) {
   ray.origin = {1.5f, 0.5f, 2.0f}; // beside the square
   EXPECT_FALSE(geo.intersect(ray));
   EXPECT_FALSE(geo.occluded(ray));
+}
+
+// record_rays sees every query with its own range and type, and nothing once it is off.
+TEST(BakeEmbree, RecordRaysSeesEveryQuery) {
+  const Scene s = quad_scene();
+  const EmbreeScene geo(s);
+  std::vector<RecordedRay> rays;
+  geo.record_rays(&rays);
+  Ray ray;
+  ray.origin = {0.25f, 0.6f, 2.0f};
+  ray.direction = {0, 0, -1};
+  EXPECT_TRUE(geo.intersect(ray));
+  ray.tmax = 1.5f;
+  EXPECT_FALSE(geo.occluded(ray));
+  geo.record_rays(nullptr);
+  EXPECT_TRUE(geo.occluded(Ray{ray.origin, ray.direction}));
+  ASSERT_EQ(rays.size(), 2u);
+  EXPECT_FALSE(rays[0].occluded);
+  EXPECT_EQ(rays[0].origin, ray.origin);
+  EXPECT_EQ(rays[0].direction, ray.direction);
+  EXPECT_TRUE(std::isinf(rays[0].tmax));
+  EXPECT_TRUE(rays[1].occluded);
+  EXPECT_EQ(rays[1].tmax, 1.5f);
 }
 
 TEST(BakeEmbree, SpawnedRaysDoNotHitTheirOwnSurface) {
