@@ -372,9 +372,23 @@ std::vector<float> train_ceob(const HrdfSet& cluster, const CodecParams& p, std:
   Rng rng(derive_seed(seed, 2));
   Trainer tr{h, hf, p.t, {}, {}, {}, {}, {}, 0.0};
   tr.ex.resize(p.k);
-  for (Exemplar& e : tr.ex) {
-    e.u = random_orthogonal(m1, rng);
-    e.v = random_orthogonal(m2, rng);
+  // Exemplar a starts as the singular bases of training HRDF a (the K-Means++ picks are far
+  // apart, so the starting pairs are diverse): its own projection is then diagonal, and HRDFs
+  // like it are sparse from the first S update. Random orthogonal starts (the paper's) leave
+  // near-low-rank data, such as an emitter's constant HRDFs, at a fixed point where S stays
+  // dense: 27 dB against 42.5 dB for the content scene's ceiling light, and a LOD level 1 of
+  // its diffuse room at 31.6 dB against 57.2 dB (docs/codecs.md). A cluster with fewer HRDFs
+  // than exemplars fills the rest with random orthogonal pairs.
+  for (std::size_t a = 0; a < tr.ex.size(); ++a) {
+    Exemplar& e = tr.ex[a];
+    if (a < count) {
+      Eigen::BDCSVD<Matrix> svd(h[a], Eigen::ComputeFullU | Eigen::ComputeFullV);
+      e.u = svd.matrixU();
+      e.v = svd.matrixV();
+    } else {
+      e.u = random_orthogonal(m1, rng);
+      e.v = random_orthogonal(m2, rng);
+    }
     e.refresh();
   }
   tr.s.assign(count, std::vector<SparseS>(p.k));

@@ -10,6 +10,7 @@
 #include "slf/cook/encode_plane.h"
 #include "slf/cook/metrics.h"
 #include "slf/decode.h"
+#include "slf/lod.h"
 
 namespace slf::cook {
 namespace {
@@ -168,6 +169,25 @@ TEST(Ceob, DeterministicForAnyThreadCount) {
   EXPECT_EQ(one.exemplar_of, two.exemplar_of);
   const EncodedPlane other = encode_plane(p, ids, ceob_codec(), small_params(), {.seed = 6, .threads = 2});
   EXPECT_NE(one.dictionary, other.dictionary);
+}
+
+// Rank-1 HRDFs (an emitter's near-constant field, or any separable one): H_i = c_i a b^T with
+// dense a, b. Exemplars that start from the singular bases of training HRDFs represent them
+// with one coefficient; from random orthogonal starts (measured) training stays at a dense
+// fixed point where the leading coefficient leaves 58 % of the energy.
+TEST(Ceob, RankOneHrdfsNeedOneCoefficient) {
+  HrdfPlane p(40, kM1, kM2);
+  for (std::size_t i = 0; i < p.n; ++i)
+    for (int r = 0; r < kM1; ++r)
+      for (int c = 0; c < kM2; ++c)
+        p.values[(i * kM1 + r) * kM2 + c] =
+            static_cast<float>((1.0 + 0.1 * static_cast<double>(i)) * (2.0 + std::sin(0.3 * r)) * (1.0 + 0.5 * std::cos(0.7 * c)));
+  const std::vector<std::uint32_t> ids(p.n, 0);
+  const EncodedPlane e = encode_plane(p, ids, ceob_codec(), small_params(), {.round_to_fp16 = false});
+  double energy = 0.0;
+  for (float v : p.values) energy += double(v) * v;
+  // Trained with t = 8, the leading coefficient alone (LOD level 3) already holds it all.
+  EXPECT_LT(compare_encoded(p, truncate_to_lod(e, 1), 1.0).sum_squared_error, 1e-8 * energy);
 }
 
 TEST(Ceob, AllBlackClusterEncodesToNothing) {
