@@ -14,7 +14,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "slf/cook/fig4_scene.h"
+#include "slf/cook/bake/ggx_float.h"
 
 namespace slf::cook {
 namespace {
@@ -26,7 +26,8 @@ constexpr float kCoupledNorm = 28.0f / (23.0f * kPi);
 
 float max_component(Spectrum v) { return std::max(v.x, std::max(v.y, v.z)); }
 
-glm::dvec3 to_d(glm::vec3 v) { return glm::dvec3(v); }
+bool has_coupled(const Bsdf& b) { return b.coupled_rs < 1.0f && max_component(b.coupled) > 0.0f; }
+bool is_rough(const Bsdf& b) { return b.fresnel != Bsdf::Fresnel::None && !b.mirror; }
 
 // Lobe selection probabilities at wo: the luminance of each lobe's rough albedo.
 struct LobeChoice {
@@ -42,17 +43,36 @@ LobeChoice choose_lobes(const Bsdf& b, float cos_o) {
   return {d / sum, s / sum};
 }
 
-// The GGX specular term D G2 F / (4 wi.z wo.z), in double for the small-alpha peak.
-Spectrum ggx_eval(const Bsdf& b, glm::vec3 wo, glm::vec3 wi) {
-  const glm::dvec3 o = to_d(wo), i = to_d(wi);
-  const glm::dvec3 sum = o + i;
-  const double len = glm::length(sum);
-  if (!(len > 0.0)) return Spectrum(0.0f);
-  const glm::dvec3 h = sum / len;
-  const double d = fig4::ggx_d(h.z, b.alpha);
-  const double g = fig4::smith_g2(i.z, o.z, b.alpha);
-  const double scale = d * g / (4.0 * i.z * o.z);
-  return b.specular_fresnel(static_cast<float>(glm::dot(i, h))) * static_cast<float>(scale);
+// The per-wo terms of eval (not the lobe choice).
+BsdfOutgoing wo_terms(const Bsdf& b, glm::vec3 wo) {
+  BsdfOutgoing o;
+  o.wo = wo;
+  o.valid = wo.z > 0.0f;
+  if (!o.valid) return o;
+  if (has_coupled(b)) o.falloff_o = ggxf::diffuse_falloff(wo.z);
+  if (is_rough(b)) o.l_o = ggxf::stretched_length(wo, b.alpha * b.alpha);
+  return o;
+}
+
+// f (when F) and the sampling density (when P, into *pdf) of one (wo, wi) pair: the GGX half
+// vector and D(h) computed once for both (ggxf::specular_terms). eval, pdf and eval_pdf all
+// run this, so their results are bit-identical to each other.
+template <bool F, bool P> Spectrum eval_pdf_at(const Bsdf& b, const BsdfOutgoing& o, glm::vec3 wi, float* pdf) {
+  if constexpr (P) *pdf = 0.0f;
+  if (!o.valid || !(wi.z > 0.0f)) return Spectrum(0.0f);
+  Spectrum f(0.0f);
+  if constexpr (F) {
+    f = b.lambert * kInvPi;
+    if (has_coupled(b))
+      f += b.coupled * (kCoupledNorm * (1.0f - b.coupled_rs) * (ggxf::diffuse_falloff(wi.z) * o.falloff_o));
+  }
+  if constexpr (P) *pdf = o.p_diffuse * wi.z * kInvPi;
+  if (!is_rough(b)) return f;
+  if (!F && !(o.pdf_k > 0.0f)) return f;
+  const ggxf::SpecularTerms st = ggxf::specular_terms(o.wo, o.l_o, wi, b.alpha * b.alpha);
+  if constexpr (F) f += b.specular_fresnel(st.cos_d) * st.f;
+  if constexpr (P) *pdf += o.pdf_k * st.d;
+  return f;
 }
 
 glm::vec3 cosine_hemisphere(glm::vec2 u) {
@@ -114,91 +134,59 @@ bool Bsdf::has_smooth() const {
          (fresnel != Fresnel::None && !mirror);
 }
 
-namespace {
-
-// eval and pdf of one (wo, wi) pair with the lobe choice at wo given: the GGX half vector and
-// D(h) are computed once for both. The arithmetic is eval's and pdf's own, operation for
-// operation (ggx_eval; fig4::ggx_vndf_pdf = G1(wo) D(h) / (4 wo.z) for wo.h > 0), so the
-// results are bit-identical to calling them separately.
-Spectrum eval_pdf_at(const Bsdf& b, const LobeChoice& p, glm::vec3 wo, glm::vec3 wi, float& pdf) {
-  pdf = 0.0f;
-  if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return Spectrum(0.0f);
-  Spectrum f = b.lambert * kInvPi;
-  if (b.coupled_rs < 1.0f && max_component(b.coupled) > 0.0f) {
-    const double fall = fig4::diffuse_falloff(wi.z) * fig4::diffuse_falloff(wo.z);
-    f += b.coupled * (kCoupledNorm * (1.0f - b.coupled_rs) * static_cast<float>(fall));
-  }
-  pdf = p.diffuse * wi.z * kInvPi;
-  const bool rough = b.fresnel != Bsdf::Fresnel::None && !b.mirror;
-  const bool spec_pdf = p.specular > 0.0f && !b.mirror;
-  if (!rough && !spec_pdf) return f;
-  const glm::dvec3 o = to_d(wo), i = to_d(wi);
-  const glm::dvec3 sum = i + o; // ggx_vndf_pdf adds wi + wo; ggx_eval wo + wi: the same sum
-  const double len = glm::length(sum);
-  if (!(len > 0.0)) return f;
-  const glm::dvec3 h = sum / len;
-  const double d = fig4::ggx_d(h.z, b.alpha);
-  if (rough) {
-    const double g = fig4::smith_g2(i.z, o.z, b.alpha);
-    const double scale = d * g / (4.0 * i.z * o.z);
-    f += b.specular_fresnel(static_cast<float>(glm::dot(i, h))) * static_cast<float>(scale);
-  }
-  if (spec_pdf && glm::dot(o, h) > 0.0)
-    pdf += p.specular * static_cast<float>(fig4::smith_g1(o.z, b.alpha) * d / (4.0 * o.z));
-  return f;
+BsdfOutgoing Bsdf::outgoing(glm::vec3 wo) const {
+  BsdfOutgoing o = wo_terms(*this, wo);
+  if (!o.valid) return o;
+  const LobeChoice p = choose_lobes(*this, wo.z);
+  o.p_diffuse = p.diffuse;
+  o.p_specular = p.specular;
+  // G1(wo) = 2 wo.z / (wo.z + l_o), so p_s G1 / (4 wo.z) = p_s / (2 (wo.z + l_o)).
+  if (is_rough(*this) && p.specular > 0.0f) o.pdf_k = p.specular / (2.0f * (wo.z + o.l_o));
+  return o;
 }
 
-} // namespace
-
 Spectrum Bsdf::eval(glm::vec3 wo, glm::vec3 wi) const {
-  if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return Spectrum(0.0f);
-  Spectrum f = lambert * kInvPi;
-  if (coupled_rs < 1.0f && max_component(coupled) > 0.0f) {
-    const double fall = fig4::diffuse_falloff(wi.z) * fig4::diffuse_falloff(wo.z);
-    f += coupled * (kCoupledNorm * (1.0f - coupled_rs) * static_cast<float>(fall));
-  }
-  if (fresnel != Fresnel::None && !mirror) f += ggx_eval(*this, wo, wi);
-  return f;
+  return eval_pdf_at<true, false>(*this, wo_terms(*this, wo), wi, nullptr);
 }
 
 float Bsdf::pdf(glm::vec3 wo, glm::vec3 wi) const {
-  if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return 0.0f;
-  const LobeChoice p = choose_lobes(*this, wo.z);
-  float pdf = p.diffuse * wi.z * kInvPi;
-  if (p.specular > 0.0f && !mirror)
-    pdf += p.specular * static_cast<float>(fig4::ggx_vndf_pdf(to_d(wo), to_d(wi), alpha));
-  return pdf;
+  float p = 0.0f;
+  eval_pdf_at<false, true>(*this, outgoing(wo), wi, &p);
+  return p;
 }
 
 Spectrum Bsdf::eval_pdf(glm::vec3 wo, glm::vec3 wi, float& pdf_out) const {
-  if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) {
-    pdf_out = 0.0f;
-    return Spectrum(0.0f);
-  }
-  return eval_pdf_at(*this, choose_lobes(*this, wo.z), wo, wi, pdf_out);
+  return eval_pdf(outgoing(wo), wi, pdf_out);
+}
+
+Spectrum Bsdf::eval_pdf(const BsdfOutgoing& o, glm::vec3 wi, float& pdf_out) const {
+  return eval_pdf_at<true, true>(*this, o, wi, &pdf_out);
 }
 
 std::optional<BsdfSample> Bsdf::sample(glm::vec3 wo, glm::vec2 u, float u_lobe) const {
-  if (!(wo.z > 0.0f)) return std::nullopt;
-  const LobeChoice p = choose_lobes(*this, wo.z);
-  if (!(p.diffuse + p.specular > 0.0f)) return std::nullopt;
+  return sample(outgoing(wo), u, u_lobe);
+}
+
+std::optional<BsdfSample> Bsdf::sample(const BsdfOutgoing& o, glm::vec2 u, float u_lobe) const {
+  if (!o.valid) return std::nullopt;
+  if (!(o.p_diffuse + o.p_specular > 0.0f)) return std::nullopt;
+  const glm::vec3 wo = o.wo;
   BsdfSample s;
-  if (u_lobe >= p.diffuse) {
+  if (u_lobe >= o.p_diffuse) {
     if (mirror) {
       s.wi = {-wo.x, -wo.y, wo.z};
-      s.weight = specular_fresnel(wo.z) / p.specular;
-      s.pdf = p.specular;
+      s.weight = specular_fresnel(wo.z) / o.p_specular;
+      s.pdf = o.p_specular;
       s.delta = true;
       return s;
     }
-    const glm::dvec3 h = fig4::sample_ggx_vndf(to_d(wo), alpha, glm::dvec2(u));
-    const glm::dvec3 o = to_d(wo);
-    s.wi = glm::vec3(glm::normalize(2.0 * glm::dot(o, h) * h - o));
+    // Unit up to rounding (the reflection of a unit vector), as a sampled direction needs.
+    s.wi = ggxf::reflect_about(wo, ggxf::sample_vndf_unnormalised(wo, alpha, o.l_o, u));
   } else {
     s.wi = cosine_hemisphere(u);
   }
   if (!(s.wi.z > 0.0f)) return std::nullopt;
-  const Spectrum f = eval_pdf_at(*this, p, wo, s.wi, s.pdf);
+  const Spectrum f = eval_pdf_at<true, true>(*this, o, s.wi, &s.pdf);
   if (!(s.pdf > 0.0f)) return std::nullopt;
   s.weight = f * (s.wi.z / s.pdf);
   return s;

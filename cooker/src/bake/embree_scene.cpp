@@ -30,14 +30,7 @@ const char* error_name(RTCError code) {
 
 bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-constexpr float kOffsetScale = 1.0e-4f;
-
 thread_local RayCounts tls_ray_counts;
-
-float offset_distance(glm::vec3 p) {
-  const float m = std::max(std::max(std::abs(p.x), std::abs(p.y)), std::abs(p.z));
-  return kOffsetScale * std::max(1.0f, m);
-}
 
 // normalize(cross(p1 - p0, p2 - p0)), +z for a degenerate triangle (SurfaceHit::geometric_normal).
 glm::vec3 face_normal(const Primitive& prim, std::size_t i0, std::size_t i1, std::size_t i2) {
@@ -105,21 +98,6 @@ void* EmbreeScene::native_scene() const { return impl_->scene; }
 
 TangentFrame SurfaceHit::frame() const {
   return has_tangent ? frame_from_normal_tangent(normal, tangent) : frame_from_normal(normal);
-}
-
-glm::vec3 offset_origin(const SurfaceHit& hit, glm::vec3 direction) {
-  const glm::vec3 n = glm::dot(direction, hit.geometric_normal) >= 0.0f ? hit.geometric_normal : -hit.geometric_normal;
-  return hit.position + n * offset_distance(hit.position);
-}
-
-Ray spawn_ray(const SurfaceHit& hit, glm::vec3 direction, float max_distance) {
-  Ray r;
-  r.origin = offset_origin(hit, direction);
-  r.direction = direction;
-  r.tmin = 0.0f;
-  r.tmax = std::isfinite(max_distance) ? max_distance - 2.0f * offset_distance(hit.position + direction * max_distance)
-                                       : max_distance;
-  return r;
 }
 
 EmbreeScene::EmbreeScene(const Scene& scene) : scene_(&scene), impl_(std::make_unique<Impl>()) {
@@ -240,6 +218,12 @@ SurfaceHit EmbreeScene::point(int mesh, int primitive, std::uint32_t triangle, g
 void EmbreeScene::record_rays(std::vector<RecordedRay>* sink) const { impl_->recorder = sink; }
 
 std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray) const {
+  SurfaceHit h;
+  if (!intersect(ray, h)) return std::nullopt;
+  return h;
+}
+
+bool EmbreeScene::intersect(const Ray& ray, SurfaceHit& out) const {
   if (impl_->recorder != nullptr) {
     const std::lock_guard lock(impl_->record_mutex);
     impl_->recorder->push_back({ray.origin, ray.direction, ray.tmin, ray.tmax, false});
@@ -260,12 +244,12 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray) const {
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &context, &rh);
   ++tls_ray_counts.intersect;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   const auto [mesh, primitive] = impl_->geometry[rh.hit.geomID];
   const Impl::Geometry& g = impl_->geometries[rh.hit.geomID];
-  SurfaceHit h = interpolate(*g.prim, mesh, primitive, rh.hit.primID, {rh.hit.u, rh.hit.v}, g.face_normals[rh.hit.primID]);
-  h.t = rh.ray.tfar;
-  return h;
+  out = interpolate(*g.prim, mesh, primitive, rh.hit.primID, {rh.hit.u, rh.hit.v}, g.face_normals[rh.hit.primID]);
+  out.t = rh.ray.tfar;
+  return true;
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {

@@ -24,6 +24,11 @@ bool finite(Spectrum v) { return std::isfinite(v.x) && std::isfinite(v.y) && std
 
 // Index of the first cdf entry > u (cdf ascending, last = 1), clamped to the last entry.
 std::size_t find_interval(const std::vector<float>& cdf, float u) {
+  if (cdf.size() <= 8) { // a few lights: a linear scan, the same index as the binary search
+    std::size_t i = 0;
+    while (i + 1 < cdf.size() && !(u < cdf[i])) ++i;
+    return i;
+  }
   const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
   return std::min(static_cast<std::size_t>(it - cdf.begin()), cdf.size() - 1);
 }
@@ -45,11 +50,17 @@ float remap(const std::vector<float>& cdf, std::size_t i, float u) {
   return width > 0.0f ? std::clamp((u - lo) / width, 0.0f, std::nextafter(1.0f, 0.0f)) : 0.0f;
 }
 
-// An orthonormal frame around unit `axis` (Duff et al. 2017 via tangent_frame.h).
-glm::vec3 around(glm::vec3 axis, float cos_t, float phi) {
-  const TangentFrame f = frame_from_normal(axis);
+// An orthonormal frame around the unit `axis` (Duff et al. 2017, frame_from_normal's
+// arithmetic without its normalisation), and the direction at (cos_t, phi) in it.
+glm::vec3 around(glm::vec3 n, float cos_t, float phi) {
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float b = n.x * n.y * a;
+  const glm::vec3 t(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x);
+  const glm::vec3 bt(b, sign + n.y * n.y * a, -n.y);
   const float sin_t = std::sqrt(std::max(0.0f, 1.0f - cos_t * cos_t));
-  return f.to_world({sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t});
+  const glm::vec3 w(sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t);
+  return w.x * t + w.y * bt + w.z * n;
 }
 
 float spot_falloff(const PunctualLight& l, glm::vec3 to_point) {
@@ -105,8 +116,14 @@ Lights::Lights(const EmbreeScene& geometry) : geometry_(&geometry), scene_(&geom
     case LightType::Directional: power = kPi * radius * radius * i_lum; break;
     }
     if (!(power > 0.0f)) continue;
-    if (kind == Kind::Sphere) sphere_entry_[i] = static_cast<int>(entries_.size());
-    entries_.push_back({kind, static_cast<int>(i), power});
+    int sphere = -1;
+    if (kind == Kind::Sphere) {
+      sphere_entry_[i] = static_cast<int>(entries_.size());
+      sphere = static_cast<int>(spheres_.size());
+      spheres_.push_back({l.position, l.radius, l.radius * l.radius,
+                          l.color * (l.intensity / (kPi * l.radius * l.radius)), static_cast<int>(i)});
+    }
+    entries_.push_back({kind, static_cast<int>(i), power, sphere});
   }
 
   area_entry_.resize(scene.meshes.size());
@@ -209,18 +226,18 @@ std::optional<LightSample> Lights::sample(glm::vec3 p, glm::vec3 n, glm::vec3 u)
     return s;
   }
   case Kind::Sphere: {
-    const PunctualLight& l = scene_->lights[static_cast<std::size_t>(e.index)];
-    const glm::vec3 to = l.position - p;
+    const Sphere& l = spheres_[static_cast<std::size_t>(e.sphere)];
+    const glm::vec3 to = l.centre - p;
     const float d2 = glm::dot(to, to);
-    if (!(d2 > l.radius * l.radius)) return std::nullopt; // inside: the light is not seen from outside
+    if (!(d2 > l.r2)) return std::nullopt; // inside: the light is not seen from outside
     const float d = std::sqrt(d2);
     const float omc = one_minus_cos_max(d2, l.radius);
     const float cos_t = 1.0f - u.y * omc;
-    s.wi = around(to / d, cos_t, 2.0f * kPi * u.z);
+    s.wi = around(to * (1.0f / d), cos_t, 2.0f * kPi * u.z);
     // Distance along wi to the near side of the sphere.
     const float sin2 = std::max(0.0f, 1.0f - cos_t * cos_t);
-    s.distance = d * cos_t - std::sqrt(std::max(0.0f, l.radius * l.radius - d2 * sin2));
-    s.radiance = l.color * (l.intensity / (kPi * l.radius * l.radius));
+    s.distance = d * cos_t - std::sqrt(std::max(0.0f, l.r2 - d2 * sin2));
+    s.radiance = l.radiance;
     s.pdf = p_sel / (2.0f * kPi * omc);
     s.sphere = e.index;
     return s;
@@ -337,11 +354,11 @@ namespace {
 
 // The near root t of |o + t d - c|^2 = r^2 (half-b form) for an origin outside the sphere;
 // nullopt for an origin inside (or on) it, or a miss.
-std::optional<float> sphere_near_t(const Ray& ray, glm::vec3 centre, float radius) {
+std::optional<float> sphere_near_t(const Ray& ray, glm::vec3 centre, float r2) {
   const glm::vec3 oc = ray.origin - centre;
   const float a = glm::dot(ray.direction, ray.direction);
   const float b = glm::dot(oc, ray.direction);
-  const float c = glm::dot(oc, oc) - radius * radius;
+  const float c = glm::dot(oc, oc) - r2;
   if (!(c > 0.0f)) return std::nullopt;
   const float disc = b * b - a * c;
   if (!(disc >= 0.0f)) return std::nullopt;
@@ -353,23 +370,20 @@ std::optional<float> sphere_near_t(const Ray& ray, glm::vec3 centre, float radiu
 std::optional<Lights::SphereHit> Lights::intersect_spheres(const Ray& ray) const {
   std::optional<SphereHit> best;
   float t_best = ray.tmax;
-  for (std::size_t i = 0; i < sphere_entry_.size(); ++i) {
-    if (sphere_entry_[i] < 0) continue;
-    const PunctualLight& l = scene_->lights[i];
-    const std::optional<float> t = sphere_near_t(ray, l.position, l.radius);
+  for (const Sphere& l : spheres_) {
+    const std::optional<float> t = sphere_near_t(ray, l.centre, l.r2);
     if (t && *t > ray.tmin && *t < t_best) {
       t_best = *t;
-      best = SphereHit{static_cast<int>(i), *t, l.color * (l.intensity / (kPi * l.radius * l.radius))};
+      best = SphereHit{l.light, *t, l.radiance};
     }
   }
   return best;
 }
 
 bool Lights::spheres_occlude(const Ray& ray, int skip) const {
-  for (std::size_t i = 0; i < sphere_entry_.size(); ++i) {
-    if (sphere_entry_[i] < 0 || static_cast<int>(i) == skip) continue;
-    const PunctualLight& l = scene_->lights[i];
-    const std::optional<float> t = sphere_near_t(ray, l.position, l.radius);
+  for (const Sphere& l : spheres_) {
+    if (l.light == skip) continue;
+    const std::optional<float> t = sphere_near_t(ray, l.centre, l.r2);
     if (t && *t > ray.tmin && *t < ray.tmax) return true;
   }
   return false;
@@ -379,10 +393,10 @@ float Lights::pdf_sphere(int light, glm::vec3 p) const {
   if (light < 0 || static_cast<std::size_t>(light) >= sphere_entry_.size()) return 0.0f;
   const int entry = sphere_entry_[static_cast<std::size_t>(light)];
   if (entry < 0) return 0.0f;
-  const PunctualLight& l = scene_->lights[static_cast<std::size_t>(light)];
-  const glm::vec3 to = l.position - p;
+  const Sphere& l = spheres_[static_cast<std::size_t>(entries_[static_cast<std::size_t>(entry)].sphere)];
+  const glm::vec3 to = l.centre - p;
   const float d2 = glm::dot(to, to);
-  if (!(d2 > l.radius * l.radius)) return 0.0f;
+  if (!(d2 > l.r2)) return 0.0f;
   return selection_pdf(entry) / (2.0f * kPi * one_minus_cos_max(d2, l.radius));
 }
 

@@ -23,6 +23,12 @@ bool is_black(Spectrum s) { return !(s.x > 0.0f || s.y > 0.0f || s.z > 0.0f); }
 
 float max_component(Spectrum s) { return std::max(s.x, std::max(s.y, s.z)); }
 
+// TangentFrame::to_local / to_world (tangent_frame.cpp), the same arithmetic, inlined.
+inline glm::vec3 to_local(const TangentFrame& f, glm::vec3 w) {
+  return {glm::dot(w, f.t), glm::dot(w, f.b), glm::dot(w, f.n)};
+}
+inline glm::vec3 to_world(const TangentFrame& f, glm::vec3 w) { return w.x * f.t + w.y * f.b + w.z * f.n; }
+
 } // namespace
 
 float power_heuristic(float pa, float pb) {
@@ -50,7 +56,7 @@ PathTracer::PathTracer(const EmbreeScene& geometry, const Lights& lights, PathTr
   }
 }
 
-ShadingPoint PathTracer::shading_point(const SurfaceHit& hit, glm::vec3 w_o) const {
+void PathTracer::shade(const SurfaceHit& hit, glm::vec3 w_o, Vertex& v) const {
   const Scene& scene = geometry_->scene();
   const Material& m = scene.materials[static_cast<std::size_t>(hit.material)];
   const MaterialCache& cache = materials_[static_cast<std::size_t>(hit.material)];
@@ -58,98 +64,141 @@ ShadingPoint PathTracer::shading_point(const SurfaceHit& hit, glm::vec3 w_o) con
   // cached value is evaluate_material's own result, so nothing changes but the time).
   const bool cached = cache.constant && hit.color == glm::vec4(1.0f);
   const MaterialInputs in{hit.uv, hit.color};
-  ShadingPoint sp;
-  sp.frame = cached ? hit.frame() : shading_frame(m, scene.images, in, hit.frame(), hit.has_tangent);
-  sp.geometric_normal = hit.geometric_normal;
+  v.frame = cached ? hit.frame() : shading_frame(m, scene.images, in, hit.frame(), hit.has_tangent);
+  v.geometric_normal = hit.geometric_normal;
   const bool front = glm::dot(w_o, hit.geometric_normal) >= 0.0f;
   if (!front) {
     // Seen from behind: turn the frame over (n and b flip, so it stays right-handed).
-    sp.geometric_normal = -sp.geometric_normal;
-    sp.frame.n = -sp.frame.n;
-    sp.frame.b = -sp.frame.b;
+    v.geometric_normal = -v.geometric_normal;
+    v.frame.n = -v.frame.n;
+    v.frame.b = -v.frame.b;
   }
-  sp.bsdf = cached ? cache.bsdf : evaluate_material(m, scene.images, in);
-  if (front || m.double_sided) sp.emitted = cached ? cache.emitted : emitted_radiance(m, scene.images, in);
+  if (cached) {
+    v.bsdf = &cache.bsdf;
+  } else {
+    v.own = evaluate_material(m, scene.images, in);
+    v.bsdf = &v.own;
+  }
+  v.emitted = Spectrum(0.0f);
+  if (front || m.double_sided) v.emitted = cached ? cache.emitted : emitted_radiance(m, scene.images, in);
+}
+
+ShadingPoint PathTracer::shading_point(const SurfaceHit& hit, glm::vec3 w_o) const {
+  Vertex v;
+  shade(hit, w_o, v);
+  ShadingPoint sp;
+  sp.frame = v.frame;
+  sp.geometric_normal = v.geometric_normal;
+  sp.bsdf = *v.bsdf;
+  sp.emitted = v.emitted;
   return sp;
 }
 
 Spectrum PathTracer::radiance(const Ray& ray, Rng& rng) const {
-  const std::optional<SurfaceHit> hit = geometry_->intersect(ray);
+  SurfaceHit hit;
+  const bool found = geometry_->intersect(ray, hit);
   Ray sphere_ray = ray;
-  if (hit) sphere_ray.tmax = hit->t;
+  if (found) sphere_ray.tmax = hit.t;
   if (const auto sphere = lights_->intersect_spheres(sphere_ray)) return sphere->radiance;
   const glm::vec3 w_o = -glm::normalize(ray.direction);
-  if (!hit) return lights_->environment(-w_o);
-  const ShadingPoint sp = shading_point(*hit, w_o);
-  return sp.emitted + reflected(*hit, w_o, sp, rng);
+  if (!found) return lights_->environment(-w_o);
+  Vertex v;
+  shade(hit, w_o, v);
+  return v.emitted + reflected(hit, w_o, v, rng);
 }
 
 Spectrum PathTracer::outgoing_radiance(const SurfaceHit& hit, glm::vec3 w_o, Rng& rng, int samples) const {
   if (samples < 1) throw std::invalid_argument("outgoing_radiance: samples must be >= 1");
-  const ShadingPoint sp = shading_point(hit, w_o);
+  Vertex v;
+  shade(hit, w_o, v);
   Spectrum sum(0.0f);
-  for (int i = 0; i < samples; ++i) sum += reflected(hit, w_o, sp, rng);
-  return sp.emitted + sum / static_cast<float>(samples);
+  for (int i = 0; i < samples; ++i) sum += reflected(hit, w_o, v, rng);
+  return v.emitted + sum / static_cast<float>(samples);
 }
 
-Spectrum PathTracer::reflected(const SurfaceHit& first, glm::vec3 w_o, const ShadingPoint& first_sp, Rng& rng) const {
+Spectrum PathTracer::outgoing_radiance(const SurfaceHit& hit, const ShadingPoint& sp, glm::vec3 w_o, Rng& rng,
+                                       int samples) const {
+  if (samples < 1) throw std::invalid_argument("outgoing_radiance: samples must be >= 1");
+  Vertex v;
+  v.frame = sp.frame;
+  v.geometric_normal = sp.geometric_normal;
+  v.bsdf = &sp.bsdf;
+  v.emitted = sp.emitted;
+  Spectrum sum(0.0f);
+  for (int i = 0; i < samples; ++i) sum += reflected(hit, w_o, v, rng);
+  return v.emitted + sum / static_cast<float>(samples);
+}
+
+Spectrum PathTracer::reflected(const SurfaceHit& first, glm::vec3 w_o, const Vertex& first_v, Rng& rng) const {
   Spectrum L(0.0f);
   Spectrum beta(1.0f);
-  SurfaceHit hit = first;
+  // The current vertex, and two slots that the following vertices alternate between (no
+  // SurfaceHit or Bsdf is copied along the path).
+  const SurfaceHit* hit = &first;
+  const Vertex* sp = &first_v;
+  std::optional<SurfaceHit> hits[2]; // constructed when a ray first reaches a surface
+  std::optional<Vertex> verts[2];
+  int slot = 0;
   glm::vec3 wo = w_o;
-  ShadingPoint sp = first_sp;
+  const bool has_lights = !lights_->empty();
   // `bounce` is the number of reflections of the paths that leave this vertex.
   for (int bounce = 1; bounce <= settings_.max_bounces; ++bounce) {
-    const glm::vec3 wo_local = sp.frame.to_local(wo);
+    const Bsdf& bsdf = *sp->bsdf;
+    const glm::vec3 wo_local = to_local(sp->frame, wo);
     if (!(wo_local.z > 0.0f)) break;
+    // The lobe choice and the per-wo GGX terms, shared by the light and the BSDF sample.
+    const BsdfOutgoing bo = bsdf.outgoing(wo_local);
 
     // Next-event estimation.
-    if (sp.bsdf.has_smooth() && !lights_->empty()) {
+    if (has_lights && bsdf.has_smooth()) {
       const glm::vec3 u(uniform_float(rng), uniform_float(rng), uniform_float(rng));
-      if (const auto ls = lights_->sample(hit.position, sp.frame.n, u);
-          ls && glm::dot(ls->wi, sp.geometric_normal) > 0.0f) {
-        const glm::vec3 wi_local = sp.frame.to_local(ls->wi);
+      if (const auto ls = lights_->sample(hit->position, sp->frame.n, u);
+          ls && glm::dot(ls->wi, sp->geometric_normal) > 0.0f) {
+        const glm::vec3 wi_local = to_local(sp->frame, ls->wi);
         float bsdf_pdf = 0.0f;
-        const Spectrum f = sp.bsdf.eval_pdf(wo_local, wi_local, bsdf_pdf);
-        const Ray shadow = spawn_ray(hit, ls->wi, ls->distance);
-        // Spherical lights are not in the Embree scene: they block shadow rays too.
-        if (!is_black(f) && !is_black(ls->radiance) && !lights_->spheres_occlude(shadow, ls->sphere) &&
-            !geometry_->occluded(shadow)) {
-          const float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, bsdf_pdf);
-          L += beta * f * ls->radiance * (wi_local.z * w / ls->pdf);
+        const Spectrum f = bsdf.eval_pdf(bo, wi_local, bsdf_pdf);
+        if (!is_black(f) && !is_black(ls->radiance)) {
+          const Ray shadow = spawn_ray(*hit, ls->wi, ls->distance);
+          // Spherical lights are not in the Embree scene: they block shadow rays too.
+          if (!lights_->spheres_occlude(shadow, ls->sphere) && !geometry_->occluded(shadow)) {
+            const float w = ls->delta ? 1.0f : power_heuristic(ls->pdf, bsdf_pdf);
+            L += beta * f * ls->radiance * (wi_local.z * w / ls->pdf);
+          }
         }
       }
     }
 
     // Continue along a BSDF sample.
     const glm::vec2 u2(uniform_float(rng), uniform_float(rng));
-    const std::optional<BsdfSample> bs = sp.bsdf.sample(wo_local, u2, uniform_float(rng));
+    const std::optional<BsdfSample> bs = bsdf.sample(bo, u2, uniform_float(rng));
     if (!bs) break;
-    const glm::vec3 wi = glm::normalize(sp.frame.to_world(bs->wi));
-    if (!(glm::dot(wi, sp.geometric_normal) > 0.0f)) break;
+    const glm::vec3 wi = glm::normalize(to_world(sp->frame, bs->wi));
+    if (!(glm::dot(wi, sp->geometric_normal) > 0.0f)) break;
     beta *= bs->weight;
     if (is_black(beta)) break;
 
-    const Ray ray = spawn_ray(hit, wi);
-    const std::optional<SurfaceHit> next = geometry_->intersect(ray);
+    const Ray ray = spawn_ray(*hit, wi);
+    SurfaceHit& next = hits[slot] ? *hits[slot] : hits[slot].emplace();
+    const bool found = geometry_->intersect(ray, next);
     Ray sphere_ray = ray;
-    if (next) sphere_ray.tmax = next->t;
+    if (found) sphere_ray.tmax = next.t;
     if (const auto sphere = lights_->intersect_spheres(sphere_ray)) {
-      const float w = bs->delta ? 1.0f : power_heuristic(bs->pdf, lights_->pdf_sphere(sphere->light, hit.position));
+      const float w = bs->delta ? 1.0f : power_heuristic(bs->pdf, lights_->pdf_sphere(sphere->light, hit->position));
       L += beta * sphere->radiance * w;
       break; // spherical lights absorb
     }
-    if (!next) {
+    if (!found) {
       const Spectrum le = lights_->environment(wi);
       if (!is_black(le)) {
-        const float w = bs->delta ? 1.0f : power_heuristic(bs->pdf, lights_->pdf_environment(sp.frame.n, wi));
+        const float w = bs->delta ? 1.0f : power_heuristic(bs->pdf, lights_->pdf_environment(sp->frame.n, wi));
         L += beta * le * w;
       }
       break;
     }
-    const ShadingPoint sp_next = shading_point(*next, -wi);
+    Vertex& sp_next = verts[slot] ? *verts[slot] : verts[slot].emplace();
+    shade(next, -wi, sp_next);
     if (!is_black(sp_next.emitted)) {
-      const float w = bs->delta ? 1.0f : power_heuristic(bs->pdf, lights_->pdf_area(hit.position, *next));
+      const float w = bs->delta ? 1.0f : power_heuristic(bs->pdf, lights_->pdf_area(hit->position, next));
       L += beta * sp_next.emitted * w;
     }
 
@@ -158,9 +207,10 @@ Spectrum PathTracer::reflected(const SurfaceHit& first, glm::vec3 w_o, const Sha
       if (uniform_float(rng) >= q) break;
       beta /= q;
     }
-    hit = *next;
+    hit = &next;
     wo = -wi;
-    sp = sp_next;
+    sp = &sp_next;
+    slot ^= 1;
   }
   return L;
 }

@@ -206,8 +206,15 @@ float lambda(float cos_t, float alpha) { return static_cast<float>(fig4::smith_l
 
 void bake_point_per_direction(const PointBakeContext& ctx, const SurfaceHit& hit, Rng& rng, std::span<Spectrum> cells) {
   const BakeParams& p = *ctx.params;
+  // The shading point depends on w_o only through its side of the geometric surface: built
+  // once per side (every stratum direction is on the front, up to rounding at the horizon).
+  const ShadingPoint front = ctx.tracer->shading_point(hit, hit.geometric_normal);
+  std::optional<ShadingPoint> back;
   average_over_strata(p, hit.frame(), hit.geometric_normal, rng, cells, [&](glm::vec3 w_o) {
-    return ctx.tracer->outgoing_radiance(hit, w_o, rng, p.direction_paths);
+    if (glm::dot(w_o, hit.geometric_normal) >= 0.0f)
+      return ctx.tracer->outgoing_radiance(hit, front, w_o, rng, p.direction_paths);
+    if (!back) back = ctx.tracer->shading_point(hit, -hit.geometric_normal);
+    return ctx.tracer->outgoing_radiance(hit, *back, w_o, rng, p.direction_paths);
   });
 }
 

@@ -132,9 +132,10 @@ void hash_samples(Hasher& h, const ObjectSamples& o) {
 // Revision of the estimators' results, hashed with the parameters: bumped whenever the values
 // a bake produces change for the same inputs (2: spherical lights cast shadows; the shared-
 // incident estimator pools the guided samples of all directions; 3: the shared-incident GGX
-// sums run on four float lanes, which rounds differently). It works alongside
+// sums run on four float lanes, which rounds differently; 4: the BSDF's GGX terms and VNDF
+// sampling in float, bake/ggx_float.h). It works alongside
 // kRawSlfCacheVersion, which versions the file layout.
-constexpr std::int64_t kBakeRevision = 3;
+constexpr std::int64_t kBakeRevision = 4;
 
 void hash_params(Hasher& h, const BakeParams& p) {
   h.i64(kBakeRevision);

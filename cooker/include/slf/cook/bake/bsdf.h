@@ -10,7 +10,8 @@
 // height-correlated masking-shadowing (Heitz 2014, Eq. 99) and F either a Schlick
 // approximation with a scalar F90 or the exact Fresnel reflectance of a conductor with a
 // complex index of refraction (Pharr, Jakob & Humphreys, PBRT 4th ed., Sec. 9.3.6). The GGX
-// functions are the tested ones of fig4_scene.h (double precision), called, not copied.
+// D, G1, G2, VNDF sampling and the diffuse falloff are ggx_float.h's single-precision forms,
+// tested against fig4_scene.h's double-precision reference functions.
 //
 // How the glTF metallic-roughness model becomes one (docs/bake.md): with base colour c,
 // metallic m, KHR_materials_specular weight s and dielectric F0_d = min(F0(ior) * specular
@@ -73,6 +74,19 @@ struct BsdfSample {
   bool delta = false;
 };
 
+// What eval / pdf / sample need of one outgoing direction wo (local frame), computed once by
+// Bsdf::outgoing() and shared by every evaluation and sample at that wo (a path vertex's light
+// sample and BSDF sample): the lobe choice, the GGX Lambda ratio and the diffuse falloff.
+struct BsdfOutgoing {
+  glm::vec3 wo{0.0f, 0.0f, 1.0f};
+  bool valid = false;      // wo.z > 0
+  float p_diffuse = 0.0f;  // lobe_probabilities(wo.z)
+  float p_specular = 0.0f;
+  float l_o = 1.0f;        // ggxf::stretched_length(wo) (rough specular lobe only)
+  float pdf_k = 0.0f;      // p_specular G1(wo) / (4 wo.z): the rough lobe's density is pdf_k D(h)
+  float falloff_o = 0.0f;  // ggxf::diffuse_falloff(wo.z) (coupled diffuse term only)
+};
+
 struct Bsdf {
   enum class Fresnel { None, Schlick, Conductor };
 
@@ -106,6 +120,12 @@ struct Bsdf {
   // black, or the drawn direction falls below the horizon (the path ends; the mass lost there
   // is part of what pdf() leaves out, so estimates stay unbiased).
   std::optional<BsdfSample> sample(glm::vec3 wo, glm::vec2 u, float u_lobe) const;
+
+  // The per-wo terms for the three calls below, which are bit-identical to eval_pdf(wo, ...)
+  // and sample(wo, ...) (those call them).
+  BsdfOutgoing outgoing(glm::vec3 wo) const;
+  Spectrum eval_pdf(const BsdfOutgoing& o, glm::vec3 wi, float& pdf) const;
+  std::optional<BsdfSample> sample(const BsdfOutgoing& o, glm::vec2 u, float u_lobe) const;
 
   // The probabilities with which sample() picks the diffuse terms (x) and the specular lobe
   // (y) at cos(theta_o) = wo.z > 0: pdf(wo, wi) = x wi.z / pi + y * (the GGX VNDF density,

@@ -8,7 +8,9 @@
 // intersect() and occluded() may be called from any number of threads at once.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -56,11 +58,38 @@ struct SurfaceHit {
 // position's largest absolute coordinate along the geometric normal (float hit points are
 // accurate to a few ulps of the coordinates; this is far above that and below any feature
 // size the sample scenes have).
-glm::vec3 offset_origin(const SurfaceHit& hit, glm::vec3 direction);
+inline glm::vec3 offset_origin(const SurfaceHit& hit, glm::vec3 direction);
 // A ray from `hit` along `direction` (unit), with tmax = max_distance shortened by the same
 // epsilon so that a shadow ray stops short of the surface it aims at.
-Ray spawn_ray(const SurfaceHit& hit, glm::vec3 direction,
-              float max_distance = std::numeric_limits<float>::infinity());
+inline Ray spawn_ray(const SurfaceHit& hit, glm::vec3 direction,
+                     float max_distance = std::numeric_limits<float>::infinity());
+
+namespace detail {
+// The offset of offset_origin at position p: 1e-4 max(1, largest |coordinate|).
+inline float offset_distance(glm::vec3 p) {
+  const float m = std::max(std::max(std::abs(p.x), std::abs(p.y)), std::abs(p.z));
+  return 1.0e-4f * std::max(1.0f, m);
+}
+} // namespace detail
+
+// (Inline: the path tracer spawns two rays per vertex.)
+inline glm::vec3 offset_origin(const SurfaceHit& hit, glm::vec3 direction) {
+  const glm::vec3 ng = hit.geometric_normal;
+  const float side = direction.x * ng.x + direction.y * ng.y + direction.z * ng.z;
+  const glm::vec3 n = side >= 0.0f ? ng : -ng;
+  return hit.position + n * detail::offset_distance(hit.position);
+}
+
+inline Ray spawn_ray(const SurfaceHit& hit, glm::vec3 direction, float max_distance) {
+  Ray r;
+  r.origin = offset_origin(hit, direction);
+  r.direction = direction;
+  r.tmin = 0.0f;
+  r.tmax = std::isfinite(max_distance)
+               ? max_distance - 2.0f * detail::offset_distance(hit.position + direction * max_distance)
+               : max_distance;
+  return r;
+}
 
 // Rays traced by EmbreeScene::intersect() and ::occluded() on the calling thread since it
 // started, over all EmbreeScenes: a plain thread_local count (no synchronisation in the hot
@@ -93,6 +122,8 @@ public:
 
   // The nearest hit in (ray.tmin, ray.tmax), or nullopt.
   std::optional<SurfaceHit> intersect(const Ray& ray) const;
+  // The same into `hit` (left unchanged on a miss): true on a hit.
+  bool intersect(const Ray& ray, SurfaceHit& hit) const;
   // Whether anything is hit in (ray.tmin, ray.tmax).
   bool occluded(const Ray& ray) const;
 

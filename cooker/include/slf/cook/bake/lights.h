@@ -105,6 +105,15 @@ private:
     Kind kind;
     int index;   // Scene::lights, Scene::area_lights, or -1 for the environment
     float power; // luminance-weighted power estimate
+    int sphere = -1; // Kind::Sphere: index into spheres_
+  };
+  // A spherical light's constants, in Scene::lights order (what every ray tests).
+  struct Sphere {
+    glm::vec3 centre{0.0f};
+    float radius = 0.0f;
+    float r2 = 0.0f;        // radius^2
+    Spectrum radiance{0.0f}; // color * intensity / (pi r^2)
+    int light = -1;         // Scene::lights index
   };
   struct AreaData {
     int mesh = -1, primitive = -1;
@@ -123,6 +132,7 @@ private:
   std::vector<AreaData> areas_;       // parallel to Scene::area_lights
   std::vector<std::vector<int>> area_entry_; // [mesh][primitive] -> entries_ index or -1
   std::vector<int> sphere_entry_;     // [Scene::lights index] -> entries_ index or -1
+  std::vector<Sphere> spheres_;       // the spherical lights with positive power
   int env_entry_ = -1;
   std::vector<float> env_cdf_;        // lat-long: over texels, luminance * sin(theta)
   float env_total_ = 0.0f;            // lat-long: the CDF's unnormalised total

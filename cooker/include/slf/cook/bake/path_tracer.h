@@ -60,15 +60,33 @@ public:
   // SLF bake stores per sample point and direction.
   Spectrum outgoing_radiance(const SurfaceHit& hit, glm::vec3 w_o, Rng& rng, int samples) const;
 
+  // The same with the first vertex's shading point given: `sp` must be shading_point(hit, w_o)
+  // (it depends on w_o only through the side of the geometric surface w_o is on, so a caller
+  // evaluating many w_o on one side builds it once). Bit-identical to the call above.
+  Spectrum outgoing_radiance(const SurfaceHit& hit, const ShadingPoint& sp, glm::vec3 w_o, Rng& rng,
+                             int samples) const;
+
   // The material of `hit` as seen from w_o (unit, world).
   ShadingPoint shading_point(const SurfaceHit& hit, glm::vec3 w_o) const;
 
   const PathTracerSettings& settings() const { return settings_; }
 
 private:
+  // A path vertex's shading point without copies: the Bsdf is the material cache's where the
+  // material is constant (else `own`).
+  struct Vertex {
+    TangentFrame frame;
+    glm::vec3 geometric_normal{0.0f, 0.0f, 1.0f};
+    const Bsdf* bsdf = nullptr;
+    Spectrum emitted{0.0f};
+    Bsdf own;
+  };
+  // shading_point(hit, w_o) into `v` (the same values).
+  void shade(const SurfaceHit& hit, glm::vec3 w_o, Vertex& v) const;
+
   // Reflected radiance (not emission) at `hit` towards w_o along one path; `sp` is
   // shading_point(hit, w_o).
-  Spectrum reflected(const SurfaceHit& hit, glm::vec3 w_o, const ShadingPoint& sp, Rng& rng) const;
+  Spectrum reflected(const SurfaceHit& hit, glm::vec3 w_o, const Vertex& sp, Rng& rng) const;
 
   const EmbreeScene* geometry_;
   const Lights* lights_;
