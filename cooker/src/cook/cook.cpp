@@ -144,298 +144,356 @@ void check_cook_settings(const CookSettings& s) {
   }
 }
 
-CookReport cook_scene(const CookSettings& settings, const CookProgress& progress) {
-  check_cook_settings(settings);
-  const auto start = Clock::now();
-  const std::string scene_file = settings.scene.string();
-  const auto step = [&](const char* stage, const std::string& item, std::size_t done, std::size_t total) {
-    if (progress && !progress({stage, item, done, total})) throw CookCancelled();
-  };
-  CookReport report;
+namespace {
 
-  // ---- import ----
-  step("import", settings.scene.filename().string(), 0, 1);
-  Scene scene;
-  try {
-    ImportOptions options;
-    options.environment = settings.environment;
-    scene = import_gltf(settings.scene, options);
-  } catch (const ImportError& e) {
-    // The importer's message starts with the file name; the error carries the path as given.
-    std::string what = e.what();
-    const std::string prefix = settings.scene.filename().string() + ": ";
-    if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
-    throw CookError(CookErrorKind::invalid_input, scene_file, "", what);
-  }
-  for (const ImportWarning& w : scene.warnings) report.warnings.push_back(w.message);
-  report.dependencies = scene.files;
-  if (!settings.config_file.empty()) report.dependencies.push_back(fs::absolute(settings.config_file));
-  report.import_seconds = seconds_since(start);
-  step("import", settings.scene.filename().string(), 1, 1);
+// One cook: the stages of cook_scene as member functions, in data-flow order, sharing the
+// scene, the per-object work and the report. Each stage times itself into the report.
+class Cook {
+public:
+  Cook(const CookSettings& settings, const CookProgress& progress)
+      : s_(settings), progress_(progress), scene_file_(settings.scene.string()), cached_(!settings.cache_dir.empty()) {}
 
-  // ---- place ----
-  auto phase = Clock::now();
-  std::set<std::string> names;
-  for (const Mesh& m : scene.meshes) names.insert(m.name);
-  PlacementOptions placement = settings.placement;
-  for (const auto& [name, o] : settings.objects) {
-    if (!names.count(name)) {
-      std::string known;
-      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + ("'" + n + "'");
-      throw CookError(CookErrorKind::invalid_arguments,
-                      settings.config_file.empty() ? scene_file : settings.config_file.string(), "objects." + name,
-                      fmt::format("no object of that name in the scene (objects: {})", known.empty() ? "none" : known));
-    }
-    if (o.resolution) placement.resolution_overrides[name] = *o.resolution;
-  }
-  step("place", "", 0, 1);
-  PlacementReport placement_report;
-  std::vector<ObjectSamples> placed;
-  try {
-    placed = place_samples(scene, placement, &placement_report);
-  } catch (const std::invalid_argument& e) {
-    throw CookError(CookErrorKind::invalid_input, scene_file, "placement", e.what());
-  }
-  report.place_seconds = seconds_since(phase);
-  step("place", "", 1, 1);
-
-  std::vector<ObjectWork> work;
-  for (std::size_t o = 0; o < placed.size(); ++o) {
-    CookObjectReport r;
-    r.name = placed[o].name;
-    r.placement = placement_report.objects[o].reason;
-    r.resolution = placement_report.objects[o].width;
-    r.hrdfs = placed[o].points.size();
-    report.objects.push_back(r);
-    ObjectWork w;
-    w.settings = object_settings(settings, placed[o].name);
-    w.samples = std::move(placed[o]);
-    work.push_back(std::move(w));
+  CookReport run() {
+    const auto start = Clock::now();
+    import_scene();
+    place();
+    bake();
+    plan_encodings();
+    cluster();
+    encode();
+    write();
+    report_.total_seconds = seconds_since(start);
+    return std::move(report_);
   }
 
-  // ---- bake, through the RawSlf cache ----
-  phase = Clock::now();
-  const EmbreeScene geometry(scene);
-  const Lights lights(geometry);
-  const bool cached = !settings.cache_dir.empty();
-  std::size_t bake_total = 0;
-  std::vector<std::size_t> to_bake;
-  for (std::size_t o = 0; o < work.size(); ++o) {
-    ObjectWork& w = work[o];
-    if (w.samples.points.empty()) continue;
-    w.raw_key = raw_slf_cache_key(scene, w.samples, w.settings.bake);
-    if (cached) {
-      if (RawSlfCacheLoad hit = load_raw_slf(settings.cache_dir, w.raw_key); hit.slf) {
-        w.raw = std::move(*hit.slf);
-        w.baked = true;
-        report.objects[o].cache_hit = true;
-        continue;
-      }
-    }
-    to_bake.push_back(o);
-    bake_total += w.samples.points.size();
-  }
-  std::size_t bake_done = 0;
-  step("bake", "", 0, bake_total);
-  for (const std::size_t o : to_bake) {
-    ObjectWork& w = work[o];
-    const auto t0 = Clock::now();
-    try {
-      w.raw = bake_slf(geometry, lights, w.samples, w.settings.bake, [&](const BakeProgressInfo& info) {
-        return !progress || progress({"bake", w.samples.name, bake_done + info.done, bake_total});
-      });
-    } catch (const BakeCancelled&) {
-      throw CookCancelled();
-    } catch (const std::invalid_argument& e) {
-      throw CookError(CookErrorKind::invalid_arguments, scene_file, fmt::format("object '{}'", w.samples.name), e.what());
-    }
-    bake_done += w.samples.points.size();
-    w.baked = true;
-    ++report.bakes;
-    report.objects[o].bake_seconds = seconds_since(t0);
-    if (cached) {
-      try {
-        store_raw_slf(settings.cache_dir, w.raw_key, w.raw);
-      } catch (const std::exception& e) {
-        throw CookError(CookErrorKind::io, settings.cache_dir.string(), "RawSlf cache", e.what());
-      }
-    }
-  }
-  step("bake", "", bake_total, bake_total);
-  report.bake_seconds = seconds_since(phase);
-
-  // ---- look the encodings up, cluster what is missing, encode ----
-  struct Job {
+private:
+  struct Job { // one object encoded with one method
     std::size_t object, method;
     SlfEncodeParams params;
     RawSlfCacheKey key{};
     std::optional<SlfObject> cached;
   };
-  std::vector<Job> jobs;
-  std::vector<bool> needs_clusters(work.size(), false);
-  for (std::size_t o = 0; o < work.size(); ++o) {
-    if (!work[o].baked) continue;
-    for (std::size_t m = 0; m < settings.methods.size(); ++m) {
-      Job j{o, m, encode_params(settings, work[o].settings, settings.methods[m], work[o].raw.n), {}, std::nullopt};
-      if (m == 0 && j.params.clusters != work[o].settings.clusters)
-        report.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
-                                              work[o].samples.name, work[o].raw.n, work[o].settings.clusters,
-                                              j.params.clusters));
-      if (cached) {
-        j.key = detail::encoding_cache_key(work[o].raw_key, j.params);
-        j.cached = detail::load_encoding(settings.cache_dir, j.key, work[o].samples.name);
-      }
-      if (!j.cached && codec_for(settings.methods[m]).uses_clusters()) needs_clusters[o] = true;
-      jobs.push_back(std::move(j));
-    }
+
+  void step(const char* stage, const std::string& item, std::size_t done, std::size_t total) const {
+    if (progress_ && !progress_({stage, item, done, total})) throw CookCancelled();
+  }
+  [[noreturn]] void object_error(const ObjectWork& w, const std::exception& e) const {
+    throw CookError(CookErrorKind::invalid_arguments, scene_file_, fmt::format("object '{}'", w.samples.name), e.what());
   }
 
-  phase = Clock::now();
-  const std::size_t cluster_total = static_cast<std::size_t>(std::count(needs_clusters.begin(), needs_clusters.end(), true));
-  std::size_t cluster_done = 0;
-  step("cluster", "", 0, cluster_total);
-  for (std::size_t o = 0; o < work.size(); ++o) {
-    if (!needs_clusters[o]) continue;
-    ObjectWork& w = work[o];
+  void import_scene() {
     const auto t0 = Clock::now();
-    // Clusters depend on tau, subsampling and seed only: any job of this object gives them.
-    const auto job = std::find_if(jobs.begin(), jobs.end(), [&](const Job& j) { return j.object == o; });
+    step("import", s_.scene.filename().string(), 0, 1);
     try {
-      w.clusters = cluster_slf(w.raw, job->params, [&](int) { step("cluster", w.samples.name, cluster_done, cluster_total); });
-    } catch (const std::invalid_argument& e) {
-      throw CookError(CookErrorKind::invalid_arguments, scene_file, fmt::format("object '{}'", w.samples.name), e.what());
+      ImportOptions options;
+      options.environment = s_.environment;
+      scene_ = import_gltf(s_.scene, options);
+    } catch (const ImportError& e) {
+      // The importer's message starts with the file name; the error carries the path as given.
+      std::string what = e.what();
+      const std::string prefix = s_.scene.filename().string() + ": ";
+      if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+      throw CookError(CookErrorKind::invalid_input, scene_file_, "", what);
     }
-    w.clustered = true;
-    ++report.clusterings;
-    report.objects[o].cluster_seconds = seconds_since(t0);
-    step("cluster", w.samples.name, ++cluster_done, cluster_total);
+    for (const ImportWarning& w : scene_.warnings) report_.warnings.push_back(w.message);
+    report_.dependencies = scene_.files;
+    if (!s_.config_file.empty()) report_.dependencies.push_back(fs::absolute(s_.config_file));
+    report_.import_seconds = seconds_since(t0);
+    step("import", s_.scene.filename().string(), 1, 1);
   }
-  if (cluster_total == 0) step("cluster", "", 0, 0);
-  report.cluster_seconds = seconds_since(phase);
 
-  phase = Clock::now();
-  std::vector<SlfAsset> assets(settings.methods.size());
-  std::vector<std::vector<std::uint32_t>> asset_object(settings.methods.size(),
-                                                       std::vector<std::uint32_t>(work.size(), 0));
-  step("encode", "", 0, jobs.size());
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    Job& j = jobs[i];
-    ObjectWork& w = work[j.object];
-    const Method method = settings.methods[j.method];
-    const std::string item = fmt::format("{} {}", w.samples.name, method_name(method));
-    CookObjectReport::Encoding enc;
-    enc.method = method;
-    enc.clusters = j.params.clusters;
-    enc.exemplars = j.params.planes[0].codec.k;
-    enc.sparsity = w.settings.sparsity;
-    enc.epsilon = method == Method::ceob ? w.settings.epsilon : 0.0;
-    enc.raw_bytes = raw_bytes_fp16(w.raw);
-
-    Placement where;
-    where.kind = w.samples.kind;
-    where.width = static_cast<std::uint32_t>(w.samples.width);
-    where.height = static_cast<std::uint32_t>(w.samples.height);
-    where.uv_set = static_cast<std::uint32_t>(w.samples.uv_set);
-    if (w.samples.kind == PlacementKind::vertex) where.vertex_count = w.samples.lookup.size();
-    where.lookup = w.samples.lookup; // the texel/vertex -> HRDF map: stored in the asset (format 1.1)
-    const BakeInfo bake_info{.m1 = static_cast<std::uint32_t>(w.settings.bake.m1),
-                             .m2 = static_cast<std::uint32_t>(w.settings.bake.m2),
-                             .spp = static_cast<std::uint32_t>(w.settings.bake.incident_samples),
-                             .seed = w.settings.bake.seed,
-                             .peak = w.raw.peak};
-    SlfObject object;
-    if (j.cached) {
-      object = std::move(*j.cached);
-      object.placement = where;
-      object.bake = bake_info;
-      enc.cache_hit = true;
-    } else {
-      EncodedSlf encoded;
-      try {
-        // Per plane, a chance to cancel: a large object's encoding takes a while.
-        encoded = encode_slf(w.raw, j.params, w.clusters, [&](int) { step("encode", item, i, jobs.size()); });
-      } catch (const std::invalid_argument& e) {
-        throw CookError(CookErrorKind::invalid_arguments, scene_file, fmt::format("object '{}'", w.samples.name), e.what());
+  // Checks the per-object overrides against the scene, then places every object's samples.
+  void place() {
+    const auto t0 = Clock::now();
+    std::set<std::string> names;
+    for (const Mesh& m : scene_.meshes) names.insert(m.name);
+    PlacementOptions placement = s_.placement;
+    for (const auto& [name, o] : s_.objects) {
+      if (!names.count(name)) {
+        std::string known;
+        for (const std::string& n : names) known += (known.empty() ? "" : ", ") + ("'" + n + "'");
+        throw CookError(CookErrorKind::invalid_arguments, s_.config_file.empty() ? scene_file_ : s_.config_file.string(),
+                        "objects." + name,
+                        fmt::format("no object of that name in the scene (objects: {})", known.empty() ? "none" : known));
       }
-      ++report.encodes;
-      enc.seconds = encoded.seconds;
-      object = make_slf_object(w.samples.name, encoded, j.params, where, bake_info);
-      if (cached) {
+      if (o.resolution) placement.resolution_overrides[name] = *o.resolution;
+    }
+    step("place", "", 0, 1);
+    PlacementReport placement_report;
+    std::vector<ObjectSamples> placed;
+    try {
+      placed = place_samples(scene_, placement, &placement_report);
+    } catch (const std::invalid_argument& e) {
+      throw CookError(CookErrorKind::invalid_input, scene_file_, "placement", e.what());
+    }
+    for (std::size_t o = 0; o < placed.size(); ++o) {
+      CookObjectReport r;
+      r.name = placed[o].name;
+      r.placement = placement_report.objects[o].reason;
+      r.resolution = placement_report.objects[o].width;
+      r.hrdfs = placed[o].points.size();
+      report_.objects.push_back(r);
+      ObjectWork w;
+      w.settings = object_settings(s_, placed[o].name);
+      w.samples = std::move(placed[o]);
+      work_.push_back(std::move(w));
+    }
+    report_.place_seconds = seconds_since(t0);
+    step("place", "", 1, 1);
+  }
+
+  // Each object's RawSlf from the cache, or baked (and then stored in the cache).
+  void bake() {
+    const auto t0 = Clock::now();
+    const EmbreeScene geometry(scene_);
+    const Lights lights(geometry);
+    std::size_t total = 0;
+    std::vector<std::size_t> to_bake;
+    for (std::size_t o = 0; o < work_.size(); ++o) {
+      ObjectWork& w = work_[o];
+      if (w.samples.points.empty()) continue;
+      w.raw_key = raw_slf_cache_key(scene_, w.samples, w.settings.bake);
+      if (cached_) {
+        if (RawSlfCacheLoad hit = load_raw_slf(s_.cache_dir, w.raw_key); hit.slf) {
+          w.raw = std::move(*hit.slf);
+          w.baked = true;
+          report_.objects[o].cache_hit = true;
+          continue;
+        }
+      }
+      to_bake.push_back(o);
+      total += w.samples.points.size();
+    }
+    std::size_t done = 0;
+    step("bake", "", 0, total);
+    for (const std::size_t o : to_bake) {
+      ObjectWork& w = work_[o];
+      const auto object_start = Clock::now();
+      try {
+        w.raw = bake_slf(geometry, lights, w.samples, w.settings.bake, [&](const BakeProgressInfo& info) {
+          return !progress_ || progress_({"bake", w.samples.name, done + info.done, total});
+        });
+      } catch (const BakeCancelled&) {
+        throw CookCancelled();
+      } catch (const std::invalid_argument& e) {
+        object_error(w, e);
+      }
+      done += w.samples.points.size();
+      w.baked = true;
+      ++report_.bakes;
+      report_.objects[o].bake_seconds = seconds_since(object_start);
+      if (cached_) {
         try {
-          detail::store_encoding(settings.cache_dir, j.key, object);
+          store_raw_slf(s_.cache_dir, w.raw_key, w.raw);
         } catch (const std::exception& e) {
-          throw CookError(CookErrorKind::io, settings.cache_dir.string(), "encoding cache", e.what());
+          throw CookError(CookErrorKind::io, s_.cache_dir.string(), "RawSlf cache", e.what());
         }
       }
     }
-    std::array<EncodedPlane, 3> planes;
-    for (int p = 0; p < 3; ++p) {
-      enc.planes[p] = metrics_of(object.planes[p].metrics);
-      enc.bytes[p] = object.planes[p].metrics.bytes;
-      planes[p] = object.planes[p].encoded;
-    }
-    enc.rgb = metrics_of(object.rgb);
-    enc.lod = measure_lod_levels(w.raw, planes, settings.lod_levels);
-    report.objects[j.object].encodings.push_back(std::move(enc));
-    asset_object[j.method][j.object] = static_cast<std::uint32_t>(assets[j.method].objects.size());
-    assets[j.method].objects.push_back(std::move(object));
-    step("encode", item, i + 1, jobs.size());
+    step("bake", "", total, total);
+    report_.bake_seconds = seconds_since(t0);
   }
-  report.encode_seconds = seconds_since(phase);
 
-  // ---- write: stage every output, then commit them all ----
-  phase = Clock::now();
-  std::error_code ec;
-  fs::create_directories(settings.output_dir, ec);
-  if (ec) throw CookError(CookErrorKind::io, settings.output_dir.string(), "", "cannot create the folder: " + ec.message());
-  const std::string stem = settings.scene.stem().string();
-  std::vector<StagedFile> staged;
-  const std::size_t files = assets.size() * (settings.write_gltf ? 2 : 1);
-  std::size_t written = 0;
-  step("write", "", 0, files);
-  std::vector<bool> in_asset(work.size());
-  for (std::size_t o = 0; o < work.size(); ++o) in_asset[o] = work[o].baked;
-  for (std::size_t m = 0; m < assets.size(); ++m) {
-    const std::string base =
-        settings.methods.size() == 1 ? stem : fmt::format("{}.{}", stem, method_name(settings.methods[m]));
-    const fs::path slf_path = settings.output_dir / (base + ".slf");
-    try {
-      const std::vector<std::byte> bytes = serialize_slf(assets[m]);
-      staged.emplace_back(slf_path, bytes);
-    } catch (const std::invalid_argument& e) {
-      throw CookError(CookErrorKind::internal, slf_path.string(), "", e.what());
-    } catch (const std::runtime_error& e) {
-      throw CookError(CookErrorKind::io, slf_path.string(), "", e.what());
-    }
-    step("write", slf_path.filename().string(), ++written, files);
-    if (!settings.write_gltf) continue;
-    const fs::path gltf_path = settings.output_dir / cooked_gltf_name(scene, base);
-    try {
-      CookedGltfInput input{&scene, in_asset, asset_object[m], slf_path.filename().string(), settings.methods[m],
-                            settings.lod_levels};
-      for (StagedFile& f : stage_cooked_gltf(input, gltf_path)) {
-        // Several methods share the scene's buffers and images: copy each once.
-        const bool again = std::any_of(staged.begin(), staged.end(), [&](const StagedFile& g) { return g.target() == f.target(); });
-        if (!again) staged.push_back(std::move(f));
+  // One job per (baked object, method), each looked up in the encoding cache.
+  void plan_encodings() {
+    needs_clusters_.assign(work_.size(), false);
+    for (std::size_t o = 0; o < work_.size(); ++o) {
+      const ObjectWork& w = work_[o];
+      if (!w.baked) continue;
+      for (std::size_t m = 0; m < s_.methods.size(); ++m) {
+        Job j{o, m, encode_params(s_, w.settings, s_.methods[m], w.raw.n), {}, std::nullopt};
+        if (m == 0 && j.params.clusters != w.settings.clusters)
+          report_.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
+                                                 w.samples.name, w.raw.n, w.settings.clusters, j.params.clusters));
+        if (cached_) {
+          j.key = detail::encoding_cache_key(w.raw_key, j.params);
+          j.cached = detail::load_encoding(s_.cache_dir, j.key, w.samples.name);
+        }
+        if (!j.cached && codec_for(s_.methods[m]).uses_clusters()) needs_clusters_[o] = true;
+        jobs_.push_back(std::move(j));
       }
-    } catch (const std::invalid_argument& e) {
-      throw CookError(CookErrorKind::invalid_arguments, gltf_path.string(), "", e.what());
-    } catch (const std::exception& e) {
-      throw CookError(CookErrorKind::io, gltf_path.string(), "", e.what());
     }
-    step("write", gltf_path.filename().string(), ++written, files);
   }
-  for (StagedFile& f : staged) {
-    try {
-      f.commit();
-    } catch (const std::exception& e) {
-      throw CookError(CookErrorKind::io, f.target().string(), "", e.what());
+
+  // Clusters once per object that some missing encoding needs; shared by every method.
+  void cluster() {
+    const auto t0 = Clock::now();
+    const auto total = static_cast<std::size_t>(std::count(needs_clusters_.begin(), needs_clusters_.end(), true));
+    std::size_t done = 0;
+    step("cluster", "", 0, total);
+    for (std::size_t o = 0; o < work_.size(); ++o) {
+      if (!needs_clusters_[o]) continue;
+      ObjectWork& w = work_[o];
+      const auto object_start = Clock::now();
+      // Clusters depend on tau, subsampling and seed only: any job of this object gives them.
+      const auto job = std::find_if(jobs_.begin(), jobs_.end(), [&](const Job& j) { return j.object == o; });
+      try {
+        w.clusters = cluster_slf(w.raw, job->params, [&](int) { step("cluster", w.samples.name, done, total); });
+      } catch (const std::invalid_argument& e) {
+        object_error(w, e);
+      }
+      w.clustered = true;
+      ++report_.clusterings;
+      report_.objects[o].cluster_seconds = seconds_since(object_start);
+      step("cluster", w.samples.name, ++done, total);
     }
-    report.outputs.push_back(f.target());
+    if (total == 0) step("cluster", "", 0, 0);
+    report_.cluster_seconds = seconds_since(t0);
   }
-  report.write_seconds = seconds_since(phase);
-  report.total_seconds = seconds_since(start);
-  return report;
+
+  // Every job: from the cache or encoded (and then cached), measured per LOD level, and added
+  // to its method's asset.
+  void encode() {
+    const auto t0 = Clock::now();
+    assets_.assign(s_.methods.size(), SlfAsset{});
+    asset_object_.assign(s_.methods.size(), std::vector<std::uint32_t>(work_.size(), 0));
+    step("encode", "", 0, jobs_.size());
+    for (std::size_t i = 0; i < jobs_.size(); ++i) {
+      Job& j = jobs_[i];
+      const ObjectWork& w = work_[j.object];
+      const Method method = s_.methods[j.method];
+      const std::string item = fmt::format("{} {}", w.samples.name, method_name(method));
+      CookObjectReport::Encoding enc;
+      enc.method = method;
+      enc.clusters = j.params.clusters;
+      enc.exemplars = j.params.planes[0].codec.k;
+      enc.sparsity = w.settings.sparsity;
+      enc.epsilon = method == Method::ceob ? w.settings.epsilon : 0.0;
+      enc.raw_bytes = raw_bytes_fp16(w.raw);
+
+      SlfObject object;
+      if (j.cached) {
+        object = std::move(*j.cached);
+        // Placement and bake records are not part of the cache key: set them afresh.
+        object.placement = placement_of(w.samples);
+        object.bake = bake_info_of(w);
+        enc.cache_hit = true;
+      } else {
+        EncodedSlf encoded;
+        try {
+          // Per plane, a chance to cancel: a large object's encoding takes a while.
+          encoded = encode_slf(w.raw, j.params, w.clusters, [&](int) { step("encode", item, i, jobs_.size()); });
+        } catch (const std::invalid_argument& e) {
+          object_error(w, e);
+        }
+        ++report_.encodes;
+        enc.seconds = encoded.seconds;
+        object = make_slf_object(w.samples.name, encoded, j.params, placement_of(w.samples), bake_info_of(w));
+        if (cached_) {
+          try {
+            detail::store_encoding(s_.cache_dir, j.key, object);
+          } catch (const std::exception& e) {
+            throw CookError(CookErrorKind::io, s_.cache_dir.string(), "encoding cache", e.what());
+          }
+        }
+      }
+      std::array<EncodedPlane, 3> planes;
+      for (int p = 0; p < 3; ++p) {
+        enc.planes[p] = metrics_of(object.planes[p].metrics);
+        enc.bytes[p] = object.planes[p].metrics.bytes;
+        planes[p] = object.planes[p].encoded;
+      }
+      enc.rgb = metrics_of(object.rgb);
+      enc.lod = measure_lod_levels(w.raw, planes, s_.lod_levels);
+      report_.objects[j.object].encodings.push_back(std::move(enc));
+      asset_object_[j.method][j.object] = static_cast<std::uint32_t>(assets_[j.method].objects.size());
+      assets_[j.method].objects.push_back(std::move(object));
+      step("encode", item, i + 1, jobs_.size());
+    }
+    report_.encode_seconds = seconds_since(t0);
+  }
+
+  // Stages every output (the .slf and cooked glTF per method, the glTF's resources once),
+  // then commits them all: a failure before the commit leaves every existing output as it was.
+  void write() {
+    const auto t0 = Clock::now();
+    std::error_code ec;
+    fs::create_directories(s_.output_dir, ec);
+    if (ec) throw CookError(CookErrorKind::io, s_.output_dir.string(), "", "cannot create the folder: " + ec.message());
+    const std::string stem = s_.scene.stem().string();
+    std::vector<StagedFile> staged;
+    const std::size_t files = assets_.size() * (s_.write_gltf ? 2 : 1);
+    std::size_t written = 0;
+    step("write", "", 0, files);
+    std::vector<bool> in_asset(work_.size());
+    for (std::size_t o = 0; o < work_.size(); ++o) in_asset[o] = work_[o].baked;
+    for (std::size_t m = 0; m < assets_.size(); ++m) {
+      const std::string base = s_.methods.size() == 1 ? stem : fmt::format("{}.{}", stem, method_name(s_.methods[m]));
+      const fs::path slf_path = s_.output_dir / (base + ".slf");
+      try {
+        const std::vector<std::byte> bytes = serialize_slf(assets_[m]);
+        staged.emplace_back(slf_path, bytes);
+      } catch (const std::invalid_argument& e) {
+        throw CookError(CookErrorKind::internal, slf_path.string(), "", e.what());
+      } catch (const std::runtime_error& e) {
+        throw CookError(CookErrorKind::io, slf_path.string(), "", e.what());
+      }
+      step("write", slf_path.filename().string(), ++written, files);
+      if (!s_.write_gltf) continue;
+      const fs::path gltf_path = s_.output_dir / cooked_gltf_name(scene_, base);
+      try {
+        CookedGltfInput input{&scene_, in_asset, asset_object_[m], slf_path.filename().string(), s_.methods[m],
+                              s_.lod_levels};
+        for (StagedFile& f : stage_cooked_gltf(input, gltf_path)) {
+          // Several methods share the scene's buffers and images: copy each once.
+          const bool again =
+              std::any_of(staged.begin(), staged.end(), [&](const StagedFile& g) { return g.target() == f.target(); });
+          if (!again) staged.push_back(std::move(f));
+        }
+      } catch (const std::invalid_argument& e) {
+        throw CookError(CookErrorKind::invalid_arguments, gltf_path.string(), "", e.what());
+      } catch (const std::exception& e) {
+        throw CookError(CookErrorKind::io, gltf_path.string(), "", e.what());
+      }
+      step("write", gltf_path.filename().string(), ++written, files);
+    }
+    for (StagedFile& f : staged) {
+      try {
+        f.commit();
+      } catch (const std::exception& e) {
+        throw CookError(CookErrorKind::io, f.target().string(), "", e.what());
+      }
+      report_.outputs.push_back(f.target());
+    }
+    report_.write_seconds = seconds_since(t0);
+  }
+
+  static Placement placement_of(const ObjectSamples& samples) {
+    Placement where;
+    where.kind = samples.kind;
+    where.width = static_cast<std::uint32_t>(samples.width);
+    where.height = static_cast<std::uint32_t>(samples.height);
+    where.uv_set = static_cast<std::uint32_t>(samples.uv_set);
+    if (samples.kind == PlacementKind::vertex) where.vertex_count = samples.lookup.size();
+    where.lookup = samples.lookup; // the texel/vertex -> HRDF map (format 1.1)
+    return where;
+  }
+  static BakeInfo bake_info_of(const ObjectWork& w) {
+    return {.m1 = static_cast<std::uint32_t>(w.settings.bake.m1),
+            .m2 = static_cast<std::uint32_t>(w.settings.bake.m2),
+            .spp = static_cast<std::uint32_t>(w.settings.bake.incident_samples),
+            .seed = w.settings.bake.seed,
+            .peak = w.raw.peak};
+  }
+
+  const CookSettings& s_;
+  const CookProgress& progress_;
+  const std::string scene_file_;
+  const bool cached_;
+  CookReport report_;
+  Scene scene_;
+  std::vector<ObjectWork> work_; // per Scene mesh
+  std::vector<Job> jobs_;
+  std::vector<bool> needs_clusters_; // per object
+  std::vector<SlfAsset> assets_;     // per method
+  std::vector<std::vector<std::uint32_t>> asset_object_; // [method][object]: index in that asset
+};
+
+} // namespace
+
+CookReport cook_scene(const CookSettings& settings, const CookProgress& progress) {
+  check_cook_settings(settings);
+  return Cook(settings, progress).run();
 }
 
 namespace {
