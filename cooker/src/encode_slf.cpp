@@ -6,7 +6,6 @@
 
 #include "slf/cook/codec_registry.h"
 #include "slf/cook/kmeans.h"
-#include "slf/ycbcr.h"
 
 namespace slf::cook {
 namespace {
@@ -54,7 +53,6 @@ EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params, const Sl
   const auto start = Clock::now();
   const Codec& codec = codec_for(params.method);
   EncodedSlf out;
-  std::array<HrdfPlane, 3> decoded;
   for (int p = 0; p < 3; ++p) {
     if (before_plane) before_plane(p);
     const HrdfPlane& full = slf.planes[p];
@@ -72,11 +70,11 @@ EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params, const Sl
     });
     if (pp.subsample_2x) out.planes[p].subsample = 2;
     out.bytes[p] = codec.byte_cost(out.planes[p]);
-    decoded[p] = decode_plane(out.planes[p]);
-    out.metrics[p] = compare_planes(full, decoded[p], slf.peak);
   }
   out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  out.rgb = compare_rgb(slf, decoded);
+  const ObjectMetrics quality = compare_encoded_object(slf, out.planes);
+  out.metrics = quality.planes;
+  out.rgb = quality.rgb;
   return out;
 }
 
@@ -87,20 +85,6 @@ EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params) {
   EncodedSlf out = encode_slf(slf, params, clusters);
   out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return out;
-}
-
-PlaneMetrics compare_rgb(const RawSlf& slf, const std::array<HrdfPlane, 3>& decoded) {
-  double sse = 0.0, max_value = 0.0;
-  for (std::size_t j = 0; j < slf.planes[0].values.size(); ++j) {
-    const glm::vec3 ref = ycbcr_to_rgb({slf.planes[0].values[j], slf.planes[1].values[j], slf.planes[2].values[j]});
-    const glm::vec3 rec = ycbcr_to_rgb({decoded[0].values[j], decoded[1].values[j], decoded[2].values[j]});
-    for (int c = 0; c < 3; ++c) {
-      const double d = static_cast<double>(ref[c]) - rec[c];
-      sse += d * d;
-      max_value = std::max(max_value, std::abs(static_cast<double>(ref[c])));
-    }
-  }
-  return metrics_from_sums(sse, max_value, slf.n, slf.planes[0].hrdf_size() * 3, slf.peak);
 }
 
 std::size_t raw_bytes_fp16(const RawSlf& slf) {

@@ -1,6 +1,5 @@
 #include "slf/cook/lod_metrics.h"
 
-#include "slf/cook/encode_slf.h"
 #include "slf/lod.h"
 
 namespace slf::cook {
@@ -11,13 +10,14 @@ std::vector<LodLevelMetrics> measure_lod_levels(const RawSlf& slf, const std::ar
   for (int level = 0; level < levels; ++level) {
     LodLevelMetrics m;
     m.level = level;
-    std::array<HrdfPlane, 3> decoded;
+    std::array<EncodedPlane, 3> cut;
     for (int p = 0; p < 3; ++p) {
       m.coefficients[p] = lod_coefficients(lod_budget(planes[p]), level);
-      decoded[p] = decode_plane(truncate_to_lod(planes[p], m.coefficients[p]));
-      m.planes[p] = compare_planes(slf.planes[p], decoded[p], slf.peak);
+      cut[p] = truncate_to_lod(planes[p], m.coefficients[p]);
     }
-    m.rgb = compare_rgb(slf, decoded);
+    const ObjectMetrics quality = compare_encoded_object(slf, cut);
+    m.planes = quality.planes;
+    m.rgb = quality.rgb;
     out.push_back(m);
   }
   return out;

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "slf/decode.h"
+#include "slf/ycbcr.h"
 
 namespace slf::cook {
 namespace {
@@ -56,6 +57,44 @@ HrdfPlane decode_plane(const EncodedPlane& encoded) {
 
 PlaneMetrics compare_encoded(const HrdfPlane& reference, const EncodedPlane& encoded, double peak) {
   return compare_planes(reference, decode_plane(encoded), peak);
+}
+
+ObjectMetrics compare_encoded_object(const RawSlf& slf, const std::array<EncodedPlane, 3>& planes) {
+  for (int p = 0; p < 3; ++p)
+    if (planes[p].n() != slf.n || planes[p].full_m1() != slf.m1 || planes[p].full_m2() != slf.m2)
+      throw std::invalid_argument(fmt::format("metrics: {} plane decodes to {} x {}x{}, the reference is {} x {}x{}",
+                                              kPlaneNames[p], planes[p].n(), planes[p].full_m1(), planes[p].full_m2(),
+                                              slf.n, slf.m1, slf.m2));
+  const std::size_t m = static_cast<std::size_t>(slf.m1) * static_cast<std::size_t>(slf.m2);
+  std::array<std::vector<float>, 3> decoded;
+  for (auto& d : decoded) d.resize(m);
+  std::array<double, 3> sse{}, max_value{};
+  double rgb_sse = 0.0, rgb_max = 0.0;
+  for (std::size_t i = 0; i < slf.n; ++i) {
+    for (int p = 0; p < 3; ++p) {
+      decode_hrdf(planes[p], i, decoded[p]);
+      const float* ref = slf.planes[p].values.data() + i * m;
+      for (std::size_t a = 0; a < m; ++a) {
+        const double d = static_cast<double>(ref[a]) - decoded[p][a];
+        sse[p] += d * d;
+        max_value[p] = std::max(max_value[p], std::abs(static_cast<double>(ref[a])));
+      }
+    }
+    for (std::size_t a = 0; a < m; ++a) {
+      const std::size_t j = i * m + a;
+      const glm::vec3 ref = ycbcr_to_rgb({slf.planes[0].values[j], slf.planes[1].values[j], slf.planes[2].values[j]});
+      const glm::vec3 rec = ycbcr_to_rgb({decoded[0][a], decoded[1][a], decoded[2][a]});
+      for (int c = 0; c < 3; ++c) {
+        const double d = static_cast<double>(ref[c]) - rec[c];
+        rgb_sse += d * d;
+        rgb_max = std::max(rgb_max, std::abs(static_cast<double>(ref[c])));
+      }
+    }
+  }
+  ObjectMetrics out;
+  for (int p = 0; p < 3; ++p) out.planes[p] = metrics_from_sums(sse[p], max_value[p], slf.n, m, slf.peak);
+  out.rgb = metrics_from_sums(rgb_sse, rgb_max, slf.n, m * 3, slf.peak);
+  return out;
 }
 
 } // namespace slf::cook

@@ -1,5 +1,9 @@
 #include "slf/cook/metrics.h"
 
+#include "slf/cook/encode_slf.h"
+#include "slf/cook/random.h"
+#include "slf/ycbcr.h"
+
 #include <cmath>
 #include <limits>
 
@@ -36,6 +40,45 @@ TEST(Metrics, ExactReconstructionIsInfinitePsnr) {
 
 TEST(Metrics, ShapeMismatchIsAnError) {
   EXPECT_THROW(compare_planes(HrdfPlane(1, 2, 2), HrdfPlane(2, 2, 2), 1.0), std::invalid_argument);
+}
+
+} // namespace
+} // namespace slf::cook
+
+namespace slf::cook {
+namespace {
+
+// The streaming object measurement equals the whole-plane one bit for bit (same sums, same
+// order), for a subsampled chroma plane too.
+TEST(Metrics, ObjectMeasurementStreamsToTheSameValuesAsWholePlanes) {
+  RawSlf slf = make_raw_slf(40, 8, 4);
+  Rng rng(3);
+  for (auto& plane : slf.planes)
+    for (float& v : plane.values) v = static_cast<float>(rng.uniform());
+  slf.peak = 2.0f;
+  SlfEncodeParams params;
+  params.method = Method::cpca;
+  params.clusters = 2;
+  for (auto& p : params.planes) p.codec = {.k = 3, .t = 3};
+  params.planes[1].subsample_2x = true;
+  const EncodedSlf encoded = encode_slf(slf, params);
+  const ObjectMetrics streamed = compare_encoded_object(slf, encoded.planes);
+  std::array<HrdfPlane, 3> decoded;
+  for (int p = 0; p < 3; ++p) {
+    decoded[p] = decode_plane(encoded.planes[p]);
+    const PlaneMetrics whole = compare_planes(slf.planes[p], decoded[p], slf.peak);
+    EXPECT_EQ(streamed.planes[p].sum_squared_error, whole.sum_squared_error) << p;
+    EXPECT_EQ(streamed.planes[p].psnr_eq5, whole.psnr_eq5) << p;
+    EXPECT_EQ(streamed.planes[p].max_value, whole.max_value) << p;
+  }
+  double sse = 0.0;
+  for (std::size_t j = 0; j < slf.planes[0].values.size(); ++j) {
+    const glm::vec3 ref = ycbcr_to_rgb({slf.planes[0].values[j], slf.planes[1].values[j], slf.planes[2].values[j]});
+    const glm::vec3 rec = ycbcr_to_rgb({decoded[0].values[j], decoded[1].values[j], decoded[2].values[j]});
+    for (int c = 0; c < 3; ++c) sse += (double(ref[c]) - rec[c]) * (double(ref[c]) - rec[c]);
+  }
+  EXPECT_EQ(streamed.rgb.sum_squared_error, sse);
+  EXPECT_GT(sse, 0.0);
 }
 
 } // namespace

@@ -145,8 +145,9 @@ TEST_F(CookTest, EveryMethodCooksAnAssetThatDecodesToTheEncodersReconstruction) 
           for (std::size_t j = e.coefficient_offset[i]; j < e.coefficient_offset[i + 1]; ++j) {
             const std::size_t rank = j - e.coefficient_offset[i];
             // CEOB and K-SVD store each HRDF's coefficients by descending magnitude (LOD order).
-            if ((s.methods[m] == Method::ceob || s.methods[m] == Method::ksvd) && rank > 0)
+            if ((s.methods[m] == Method::ceob || s.methods[m] == Method::ksvd) && rank > 0) {
               EXPECT_LE(std::abs(e.coefficients[j].value), std::abs(e.coefficients[j - 1].value));
+            }
             if (rank >= kept) dropped += double(e.coefficients[j].value) * e.coefficients[j].value;
           }
         // CEOB's exemplars are orthonormal, so (Parseval) cutting a level adds exactly the

@@ -56,9 +56,6 @@ EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params, const Sl
 // cluster_slf, then encode_slf (EncodedSlf::seconds counts both).
 EncodedSlf encode_slf(const RawSlf& slf, const SlfEncodeParams& params);
 
-// The object as linear RGB: the three reference planes of `slf` against three decoded planes
-// of the same shape (Eq. 5 with slf.peak; docs/metrics.md).
-PlaneMetrics compare_rgb(const RawSlf& slf, const std::array<HrdfPlane, 3>& decoded);
 
 // Uncompressed size of the planes at fp16, for compression ratios.
 std::size_t raw_bytes_fp16(const RawSlf& slf);

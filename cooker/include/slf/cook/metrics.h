@@ -6,10 +6,12 @@
 //   rmse      per value.
 #pragma once
 
+#include <array>
 #include <cstddef>
 
 #include "slf/encoded_plane.h"
 #include "slf/hrdf_plane.h"
+#include "slf/raw_slf.h"
 
 namespace slf::cook {
 
@@ -31,5 +33,17 @@ PlaneMetrics compare_planes(const HrdfPlane& reference, const HrdfPlane& reconst
 PlaneMetrics compare_encoded(const HrdfPlane& reference, const EncodedPlane& encoded, double peak);
 // Decodes a whole plane (full resolution).
 HrdfPlane decode_plane(const EncodedPlane& encoded);
+
+// An encoded object's quality: each of the three planes against its reference plane of `slf`,
+// and the object as linear RGB (BT.709, ycbcr.h) against the reference's RGB, all three
+// channels in one Eq. 5 sum. HRDFs are decoded one at a time, so measuring never holds a second
+// full-size copy of the RawSlf (DESIGN: a 512x512-texel object at 32x16 directions is 1.6 GB
+// at fp32); the sums run in the same order as compare_planes over decode_plane, so the values
+// are bit-identical to it. Precondition: the planes decode to slf's shape (validate()d).
+struct ObjectMetrics {
+  std::array<PlaneMetrics, 3> planes;
+  PlaneMetrics rgb;
+};
+ObjectMetrics compare_encoded_object(const RawSlf& slf, const std::array<EncodedPlane, 3>& planes);
 
 } // namespace slf::cook
