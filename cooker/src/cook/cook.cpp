@@ -357,6 +357,7 @@ private:
       enc.method = method;
       enc.clusters = j.params.clusters;
       enc.exemplars = j.params.planes[0].codec.k;
+      for (int p = 0; p < 3; ++p) enc.k[p] = j.params.planes[p].codec.k;
       enc.sparsity = w.settings.sparsity;
       enc.epsilon = method == Method::ceob ? w.settings.epsilon : 0.0;
       enc.raw_bytes = raw_bytes_fp16(w.raw);
@@ -537,9 +538,14 @@ std::string cook_report_json(const CookReport& report) {
               {"ratio", static_cast<double>(e.raw_bytes) / static_cast<double>(std::max<std::size_t>(e.total_bytes(), 1))},
               {"cache_hit", e.cache_hit},
               {"encode_seconds", e.seconds}};
+      const std::size_t plane_raw = e.raw_bytes / 3; // fp16, n x m1 x m2 per plane
       for (int p = 0; p < 3; ++p) {
-        json jp = metrics_json(e.planes[p]);
-        jp["bytes"] = e.bytes[p];
+        json jp{{"k", e.k[p]},
+                {"t", e.sparsity[p]},
+                {"raw_bytes", plane_raw},
+                {"bytes", e.bytes[p]},
+                {"ratio", static_cast<double>(plane_raw) / static_cast<double>(std::max<std::size_t>(e.bytes[p], 1))}};
+        jp.update(metrics_json(e.planes[p]));
         je["planes"][names[p]] = jp;
       }
       je["rgb"] = metrics_json(e.rgb);
