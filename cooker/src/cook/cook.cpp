@@ -107,7 +107,6 @@ struct ObjectWork {
   RawSlf raw;
   bool baked = false; // raw is valid
   SlfClusters clusters;
-  bool clustered = false;
 };
 
 } // namespace
@@ -332,7 +331,6 @@ private:
       } catch (const std::invalid_argument& e) {
         object_error(w, e);
       }
-      w.clustered = true;
       ++report_.clusterings;
       report_.objects[o].cluster_seconds = seconds_since(object_start);
       step("cluster", w.samples.name, ++done, total);
@@ -356,7 +354,6 @@ private:
       CookObjectReport::Encoding enc;
       enc.method = method;
       enc.clusters = j.params.clusters;
-      enc.exemplars = j.params.planes[0].codec.k;
       for (int p = 0; p < 3; ++p) enc.k[p] = j.params.planes[p].codec.k;
       enc.sparsity = w.settings.sparsity;
       enc.epsilon = method == Method::ceob ? w.settings.epsilon : 0.0;
@@ -431,22 +428,24 @@ private:
       }
       step("write", slf_path.filename().string(), ++written, files);
       if (!s_.write_gltf) continue;
-      const fs::path gltf_path = s_.output_dir / cooked_gltf_name(scene_, base);
+      std::string gltf_name = base + " (cooked glTF)";
       try {
         CookedGltfInput input{&scene_, in_asset, asset_object_[m], slf_path.filename().string(), s_.methods[m],
                               s_.lod_levels};
-        for (StagedFile& f : stage_cooked_gltf(input, gltf_path)) {
+        std::vector<StagedFile> files_of_scene = stage_cooked_gltf(input, s_.output_dir, base);
+        gltf_name = files_of_scene.front().target().filename().string();
+        for (StagedFile& f : files_of_scene) {
           // Several methods share the scene's buffers and images: copy each once.
           const bool again =
               std::any_of(staged.begin(), staged.end(), [&](const StagedFile& g) { return g.target() == f.target(); });
           if (!again) staged.push_back(std::move(f));
         }
       } catch (const std::invalid_argument& e) {
-        throw CookError(CookErrorKind::invalid_arguments, gltf_path.string(), "", e.what());
+        throw CookError(CookErrorKind::invalid_arguments, (s_.output_dir / gltf_name).string(), "", e.what());
       } catch (const std::exception& e) {
-        throw CookError(CookErrorKind::io, gltf_path.string(), "", e.what());
+        throw CookError(CookErrorKind::io, (s_.output_dir / gltf_name).string(), "", e.what());
       }
-      step("write", gltf_path.filename().string(), ++written, files);
+      step("write", gltf_name, ++written, files);
     }
     for (StagedFile& f : staged) {
       try {
@@ -530,7 +529,6 @@ std::string cook_report_json(const CookReport& report) {
     for (const auto& e : o.encodings) {
       json je{{"method", std::string(method_name(e.method))},
               {"clusters", e.clusters},
-              {"exemplars", e.exemplars},
               {"sparsity", e.sparsity},
               {"error", e.epsilon},
               {"raw_bytes", e.raw_bytes},

@@ -38,29 +38,20 @@ json& child_object(json& parent, const char* key) {
 
 } // namespace
 
-std::string cooked_gltf_name(const Scene& scene, const std::string& stem) {
-  const fs::path& file = scene.files.empty() ? scene.source : scene.files.front();
-  std::vector<unsigned char> head;
-  {
-    std::ifstream in(file, std::ios::binary);
-    char magic[4] = {};
-    if (in.read(magic, 4)) head.assign(magic, magic + 4);
-  }
-  return stem + (import::is_glb(head) ? ".glb" : ".gltf");
-}
-
-std::vector<StagedFile> stage_cooked_gltf(const CookedGltfInput& input, const fs::path& target) {
+std::vector<StagedFile> stage_cooked_gltf(const CookedGltfInput& input, const fs::path& out_folder,
+                                          const std::string& stem) {
   const Scene& scene = *input.scene;
   const fs::path source = scene.files.empty() ? fs::canonical(scene.source) : scene.files.front();
   const fs::path folder = source.parent_path();
-  if (same_file(source, target))
-    throw std::invalid_argument(fmt::format("{}: the cooked scene would replace the input scene; choose another output folder",
-                                            target.string()));
 
   // The importer accepted this file moments ago, so it parses; re-read it rather than keep
   // every input's bytes alive through the bake.
   const std::vector<unsigned char> bytes = read_all(source);
   const bool binary = import::is_glb(bytes);
+  const fs::path target = out_folder / (stem + (binary ? ".glb" : ".gltf"));
+  if (same_file(source, target))
+    throw std::invalid_argument(fmt::format("{}: the cooked scene would replace the input scene; choose another output folder",
+                                            target.string()));
   import::GlbChunks chunks;
   std::span<const unsigned char> text = bytes;
   if (binary) {

@@ -103,8 +103,7 @@ struct CookObjectReport {
   struct Encoding {
     Method method = Method::ceob;
     std::size_t clusters = 0;  // tau as used (at most the HRDF count)
-    std::uint32_t exemplars = 0;        // k of the Y plane as used
-    std::array<std::uint32_t, 3> k{};   // k per plane as used (CPCA: t; K-SVD's default differs per plane)
+    std::array<std::uint32_t, 3> k{}; // k per plane as used (CPCA: t; K-SVD's default differs per plane)
     std::array<std::uint32_t, 3> sparsity{};
     double epsilon = 0.0;
     std::array<PlaneMetrics, 3> planes;

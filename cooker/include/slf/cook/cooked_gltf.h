@@ -35,14 +35,12 @@ struct CookedGltfInput {
   int lod_levels = 1;
 };
 
-// The output file name for a scene cooked into `stem`: "<stem>.glb" for a GLB input, else
-// "<stem>.gltf".
-std::string cooked_gltf_name(const Scene& scene, const std::string& stem);
-
-// Stages `target` (and, for a .gltf, copies of its external resources in target's folder) as
-// StagedFiles for the caller to commit. Throws std::runtime_error naming the file on I/O
-// failure and std::invalid_argument when a staged file would replace one of the input's own
-// files (the output folder is the scene's folder).
-std::vector<StagedFile> stage_cooked_gltf(const CookedGltfInput& input, const std::filesystem::path& target);
+// Stages the cooked scene as `folder`/`stem`.glb for a GLB input, else `folder`/`stem`.gltf
+// plus copies of its external resources in `folder`, as StagedFiles for the caller to commit;
+// the scene is the first. Throws std::runtime_error naming the file on I/O failure and
+// std::invalid_argument when a staged file would replace one of the input's own files (the
+// output folder is the scene's folder).
+std::vector<StagedFile> stage_cooked_gltf(const CookedGltfInput& input, const std::filesystem::path& folder,
+                                          const std::string& stem);
 
 } // namespace slf::cook
