@@ -428,7 +428,7 @@ private:
       }
       step("write", slf_path.filename().string(), ++written, files);
       if (!s_.write_gltf) continue;
-      std::string gltf_name = base + " (cooked glTF)";
+      std::string gltf_name;
       try {
         CookedGltfInput input{&scene_, in_asset, asset_object_[m], slf_path.filename().string(), s_.methods[m],
                               s_.lod_levels};
@@ -441,9 +441,10 @@ private:
           if (!again) staged.push_back(std::move(f));
         }
       } catch (const std::invalid_argument& e) {
-        throw CookError(CookErrorKind::invalid_arguments, (s_.output_dir / gltf_name).string(), "", e.what());
+        // stage_cooked_gltf's messages start with the file they concern (the scene or a resource).
+        throw CookError(CookErrorKind::invalid_arguments, "", "", e.what());
       } catch (const std::exception& e) {
-        throw CookError(CookErrorKind::io, (s_.output_dir / gltf_name).string(), "", e.what());
+        throw CookError(CookErrorKind::io, "", "", e.what());
       }
       step("write", gltf_name, ++written, files);
     }
