@@ -91,7 +91,7 @@ Result measure(const HrdfPlane& plane, const std::vector<std::uint32_t>& ids, co
   std::vector<std::vector<float>> dictionaries(clusters);
   auto t0 = Clock::now();
   for (std::size_t c = 0; c < clusters; ++c)
-    dictionaries[c] = codec.train(HrdfSet{gathered[c], plane.m1, plane.m2}, s.params, derive_seed(1, c));
+    dictionaries[c] = codec.train(HrdfSet{gathered[c], plane.m1, plane.m2}, s.params, derive_seed(1, c)).values;
   r.train_per_cluster = seconds_since(t0) / static_cast<double>(clusters);
   t0 = Clock::now();
   std::size_t encoded = 0;

@@ -28,6 +28,7 @@ add_executable(slf_cooker_tests
   cooker/codecs/cpca_test.cpp
   cooker/codecs/sh_test.cpp
   cooker/codecs/ksvd_test.cpp
+  cooker/codecs/degenerate_cluster_test.cpp
 )
 target_link_libraries(slf_cooker_tests PRIVATE slf::cooker TBB::tbb GTest::gtest_main)
 slf_target_defaults(slf_cooker_tests)

@@ -16,6 +16,16 @@ namespace {
 
 float to_fp16(float v) { return glm::unpackHalf1x16(glm::packHalf1x16(v)); }
 
+// A codec that returns a NaN or an infinity is a bug in the cooker, never the user's data:
+// say which stage and cluster produced it (encode_slf adds the plane, the cook the object).
+void require_finite(std::span<const float> values, const Codec& codec, const char* stage, std::size_t cluster,
+                    const char* what) {
+  for (std::size_t j = 0; j < values.size(); ++j)
+    if (!std::isfinite(values[j]))
+      throw std::logic_error(fmt::format("{} {} produced {} value {} = {} in cluster {} (a bug in the cooker)",
+                                         codec.name(), stage, what, j, values[j], cluster));
+}
+
 // Rounds values to fp16. Radiance beyond 65504 has no fp16 representation: that is an error
 // for the caller to see (scale the scene's units), never a silent clamp.
 void round_values_to_fp16(std::vector<float>& values, const char* what, std::size_t cluster) {
@@ -45,7 +55,6 @@ EncodedPlane encode_plane(const HrdfPlane& plane, std::span<const std::uint32_t>
   out.method = codec.method();
   out.m1 = plane.m1;
   out.m2 = plane.m2;
-  out.atoms = codec.atoms(params);
   if (codec.uses_clusters()) {
     if (cluster_of.size() != n)
       throw std::invalid_argument(fmt::format("encode: {} cluster ids for {} HRDFs", cluster_of.size(), n));
@@ -60,28 +69,52 @@ EncodedPlane encode_plane(const HrdfPlane& plane, std::span<const std::uint32_t>
     if (members[c].empty()) throw std::invalid_argument(fmt::format("encode: cluster {} has no HRDFs", c));
 
   const std::size_t m = plane.hrdf_size();
-  std::vector<std::vector<float>> dictionaries(clusters);
+  std::vector<std::vector<float>> gathered(clusters);
+  std::vector<TrainedDictionary> trained(clusters);
   std::vector<HrdfCode> codes(n);
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  // Each cluster trains with its own seed and writes only its own slots, so the result is the
+  // same however TBB schedules the work.
   arena.execute([&] {
-    // Each cluster trains with its own seed and writes only its own slots, so the result is
-    // the same however TBB schedules the work.
     tbb::parallel_for(std::size_t{0}, clusters, [&](std::size_t c) {
-      std::vector<float> gathered(members[c].size() * m);
+      gathered[c].resize(members[c].size() * m);
       for (std::size_t k = 0; k < members[c].size(); ++k) {
         const auto h = plane.hrdf(members[c][k]);
-        std::copy(h.begin(), h.end(), gathered.begin() + static_cast<std::ptrdiff_t>(k * m));
+        std::copy(h.begin(), h.end(), gathered[c].begin() + static_cast<std::ptrdiff_t>(k * m));
       }
-      const HrdfSet set{gathered, plane.m1, plane.m2};
-      dictionaries[c] = codec.train(set, params, derive_seed(options.seed, c));
+      trained[c] = codec.train(HrdfSet{gathered[c], plane.m1, plane.m2}, params, derive_seed(options.seed, c));
+      require_finite(trained[c].values, codec, "training", c, "dictionary");
+    });
+  });
+  // The plane stores as many atoms per cluster as its most demanding cluster uses: an object
+  // of near-constant HRDFs (an emitter) keeps one exemplar, not k (Codec::train).
+  const std::uint32_t requested_atoms = codec.atoms(params);
+  std::uint32_t kept = 1;
+  for (const TrainedDictionary& t : trained) kept = std::max(kept, std::min(t.useful, requested_atoms));
+  CodecParams encode_params = params;
+  if (kept < requested_atoms) {
+    encode_params.k = kept;
+    for (TrainedDictionary& t : trained) t.values = codec.keep_atoms(t.values, params, plane.m1, plane.m2, kept);
+  }
+  std::vector<std::vector<float>> dictionaries(clusters);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, clusters, [&](std::size_t c) {
+      dictionaries[c] = std::move(trained[c].values);
       // Encode against the dictionary the runtime will decode with, so the coefficients
       // absorb the dictionary's rounding.
       if (options.round_to_fp16) round_values_to_fp16(dictionaries[c], "dictionary", c);
+      const HrdfSet set{gathered[c], plane.m1, plane.m2};
       tbb::parallel_for(std::size_t{0}, members[c].size(), [&](std::size_t k) {
-        codes[members[c][k]] = codec.encode(dictionaries[c], set.hrdf(k), params, plane.m1, plane.m2);
+        HrdfCode& code = codes[members[c][k]];
+        code = codec.encode(dictionaries[c], set.hrdf(k), encode_params, plane.m1, plane.m2);
+        for (const Coefficient& coefficient : code.coefficients)
+          if (!std::isfinite(coefficient.value))
+            throw std::logic_error(fmt::format("{} encoding produced coefficient {} for HRDF {} in cluster {} (a bug in the cooker)",
+                                               codec.name(), coefficient.value, members[c][k], c));
       });
     });
   });
+  out.atoms = codec.atoms(encode_params);
 
   out.dictionary_offset.reserve(clusters + 1);
   out.dictionary_offset.push_back(0);
@@ -101,6 +134,13 @@ EncodedPlane encode_plane(const HrdfPlane& plane, std::span<const std::uint32_t>
   return out;
 }
 
+namespace {
+std::size_t hrdf_of_coefficient(const EncodedPlane& plane, std::size_t j) {
+  const auto it = std::upper_bound(plane.coefficient_offset.begin(), plane.coefficient_offset.end(), j);
+  return static_cast<std::size_t>(it - plane.coefficient_offset.begin()) - 1;
+}
+} // namespace
+
 void round_to_fp16(EncodedPlane& plane) {
   for (std::size_t c = 0; c < plane.clusters(); ++c) {
     const auto begin = static_cast<std::ptrdiff_t>(plane.dictionary_offset[c]);
@@ -113,7 +153,8 @@ void round_to_fp16(EncodedPlane& plane) {
     const float v = plane.coefficients[j].value;
     plane.coefficients[j].value = to_fp16(v);
     if (!std::isfinite(plane.coefficients[j].value))
-      throw std::runtime_error(fmt::format("coefficient {} = {} is outside the fp16 range (|x| <= 65504)", j, v));
+      throw std::runtime_error(fmt::format("coefficient {} = {} (HRDF {}, cluster {}) is outside the fp16 range (|x| <= 65504)",
+                                           j, v, hrdf_of_coefficient(plane, j), plane.cluster_of[hrdf_of_coefficient(plane, j)]));
   }
 }
 

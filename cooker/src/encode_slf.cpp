@@ -26,6 +26,8 @@ auto for_plane(int p, F&& f) {
     return f();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string(kPlaneNames[p]) + " plane: " + e.what());
+  } catch (const std::logic_error& e) { // a codec's bug (encode_plane's finiteness checks)
+    throw std::logic_error(std::string(kPlaneNames[p]) + " plane: " + e.what());
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string(kPlaneNames[p]) + " plane: " + e.what());
   }

@@ -35,17 +35,27 @@ int fail(int code, const std::string& what) {
 }
 
 void print_report(const CookReport& report) {
-  fmt::print("{:<20} {:>6} {:<5} {:>5} {:>9} {:>9} {:>10} {:>7} {:>8} {:>8}\n", "object", "HRDFs", "meth", "tau",
-             "PSNR Y", "PSNR RGB", "bytes", "ratio", "bake", "encode");
+  // k as stored per plane (Y/Cb/Cr): fewer than requested where the clusters need no more.
+  fmt::print("{:<20} {:>6} {:<5} {:>5} {:>11} {:>9} {:>9} {:>10} {:>7} {:>8} {:>8}\n", "object", "HRDFs", "meth", "tau",
+             "k Y/Cb/Cr", "PSNR Y", "PSNR RGB", "bytes", "ratio", "bake", "encode");
+  bool fewer = false;
   for (const CookObjectReport& o : report.objects) {
     if (o.encodings.empty()) fmt::print("{:<20} {:>6} (no samples: not in the asset)\n", o.name, o.hrdfs);
-    for (const auto& e : o.encodings)
-      fmt::print("{:<20} {:>6} {:<5} {:>5} {:>9.2f} {:>9.2f} {:>10} {:>6.1f}x {:>8} {:>8}\n", o.name, o.hrdfs,
-                 method_name(e.method), e.clusters, e.planes[0].psnr_eq5, e.rgb.psnr_eq5, e.total_bytes(),
+    for (const auto& e : o.encodings) {
+      const bool reduced = e.k_used != e.k && e.method != Method::sh;
+      fewer |= reduced;
+      fmt::print("{:<20} {:>6} {:<5} {:>5} {:>11} {:>9.2f} {:>9.2f} {:>10} {:>6.1f}x {:>8} {:>8}\n", o.name, o.hrdfs,
+                 method_name(e.method), e.clusters,
+                 fmt::format("{}{}/{}/{}", reduced ? "*" : "", e.k_used[0], e.k_used[1], e.k_used[2]),
+                 e.planes[0].psnr_eq5, e.rgb.psnr_eq5, e.total_bytes(),
                  static_cast<double>(e.raw_bytes) / static_cast<double>(std::max<std::size_t>(e.total_bytes(), 1)),
                  o.cache_hit ? "cached" : fmt::format("{:.1f}s", o.bake_seconds),
                  e.cache_hit ? "cached" : fmt::format("{:.1f}s", e.seconds));
+    }
   }
+  if (fewer)
+    fmt::print("* fewer exemplars/components/atoms than requested: no cluster of the plane needed more "
+               "(near-constant or repeated HRDFs)\n");
   // LOD: what a streamer shows after each halving of the coefficients (RGB PSNR, Eq. 5).
   bool header = false;
   for (const CookObjectReport& o : report.objects)

@@ -8,6 +8,8 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -60,11 +62,32 @@ Matrix random_orthogonal(int size, Rng& rng) {
   return qr.householderQ() * Matrix::Identity(size, size);
 }
 
+// Whether the columns of q are orthonormal to near machine precision.
+bool orthonormal(const Matrix& q) {
+  return ((q.transpose() * q) - Matrix::Identity(q.cols(), q.cols())).cwiseAbs().maxCoeff() < 1e-9;
+}
+
+// The singular bases (P, W) of a small square matrix Y = P Sigma W^T. Eigen 3.4.0's
+// divide-and-conquer SVD (Debian 12's) returns singular vectors that are not orthogonal for
+// rank-deficient matrices of 16 rows or more (defects up to 5e-2 measured on rank-1 24 x 24
+// inputs), which is exactly what clusters of repeated HRDFs (emitters) produce; exemplars built
+// from them break Parseval, and training diverged to NaN (issue 8). Two-sided Jacobi is
+// orthogonal on every rank but twice as slow at 32 x 32 (0.70 against 0.36 ms here), so it
+// only redoes the rare factorisations whose vectors fail the check.
+std::pair<Matrix, Matrix> singular_bases(const Matrix& y) {
+  {
+    const Eigen::BDCSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    if (orthonormal(svd.matrixU()) && orthonormal(svd.matrixV())) return {svd.matrixU(), svd.matrixV()};
+  }
+  const Eigen::JacobiSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return {svd.matrixU(), svd.matrixV()};
+}
+
 // The orthogonal factor of Y's polar decomposition, Y (Y^T Y)^(-1/2) = P W^T from the SVD
 // Y = P Sigma W^T (Eq. 2). Stable when Y is near singular, where the inverse square root is not.
 Matrix polar_factor(const Matrix& y) {
-  Eigen::BDCSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return svd.matrixU() * svd.matrixV().transpose();
+  const auto [p, w] = singular_bases(y);
+  return p * w.transpose();
 }
 
 // Keeps the t largest-magnitude entries of p (ties: lower row-major position first), as S.
@@ -213,13 +236,175 @@ struct Trainer {
   }
 };
 
+// The stored layout: each pair as sqrt(m1) U then sqrt(m2) V (codec.h, "storage scale"), so
+// that a coefficient is S / sqrt(m1 m2), in radiance units.
 std::vector<float> pack_dictionary(const std::vector<Exemplar>& ex) {
   std::vector<float> out;
   for (const Exemplar& e : ex) {
-    for (const Matrix* m : {&e.u, &e.v})
+    for (const Matrix* m : {&e.u, &e.v}) {
+      const double scale = std::sqrt(static_cast<double>(m->rows()));
       for (Eigen::Index r = 0; r < m->rows(); ++r)
-        for (Eigen::Index c = 0; c < m->cols(); ++c) out.push_back(static_cast<float>((*m)(r, c)));
+        for (Eigen::Index c = 0; c < m->cols(); ++c) out.push_back(static_cast<float>(scale * (*m)(r, c)));
+    }
   }
+  return out;
+}
+
+std::size_t pair_size(int m1, int m2) { return static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2; }
+
+// An HRDF's fit to one stored exemplar pair: the sparsest prefix of its coefficients (in
+// descending magnitude) whose dropped energy fits the budget, at most t long.
+struct ExemplarFit {
+  SparseS all;           // the t largest coefficients, in radiance units
+  std::size_t count = 0; // the prefix kept
+  double error = 0.0;    // squared error of that prefix (Parseval estimate)
+};
+
+// What encoding one HRDF needs, computed once for all its exemplar fits.
+struct HrdfTarget {
+  Eigen::Map<const RowMatrixF> h;
+  double total = 0.0;  // ||H||^2
+  double budget = 0.0; // epsilon's squared-error budget: m (epsilon peak)^2
+};
+
+HrdfTarget target_of(std::span<const float> hrdf, const CodecParams& p, int m1, int m2) {
+  const Eigen::Map<const RowMatrixF> h(hrdf.data(), m1, m2);
+  const double m = static_cast<double>(m1) * m2;
+  return {h, h.cast<double>().squaredNorm(), m * p.epsilon * p.epsilon * p.peak * p.peak};
+}
+
+ExemplarFit fit_exemplar(const float* pair, const HrdfTarget& target, const CodecParams& p, int m1, int m2) {
+  const Eigen::Map<const RowMatrixF> u(pair, m1, m1);
+  const Eigen::Map<const RowMatrixF> v(pair + static_cast<std::size_t>(m1) * m1, m2, m2);
+  const auto m = static_cast<float>(m1 * m2);
+  // S = U^T H V with U, V orthonormal; the stored pair is scaled by sqrt(m1), sqrt(m2), so
+  // its projection is m S and the stored coefficient S / sqrt(m) is that divided by m.
+  const MatrixF proj = (u.transpose() * target.h * v) / m;
+  ExemplarFit fit;
+  const std::size_t cap = std::min<std::size_t>(p.t, static_cast<std::size_t>(m1) * m2);
+  fit.all = sparsify(proj, static_cast<std::uint32_t>(cap));
+  // Greedy nullification: with the coefficients sorted by magnitude, dropping the smallest
+  // ones costs exactly their squares (Parseval, m times the stored squares). Without a
+  // threshold every non-zero is kept (up to t): the estimate, which rounding biases, must not
+  // cut the prefix short where the caller asked for t coefficients.
+  double kept = 0.0;
+  fit.error = target.total;
+  while (fit.count < cap && (target.budget == 0.0 || fit.error > target.budget) && fit.all.value[fit.count] != 0.0) {
+    kept += static_cast<double>(m) * fit.all.value[fit.count] * fit.all.value[fit.count];
+    ++fit.count;
+    fit.error = std::max(0.0, target.total - kept);
+  }
+  return fit;
+}
+
+float stored_value(double v, const CodecParams& p) {
+  const auto f = static_cast<float>(v);
+  return p.storage_fp16 ? glm::unpackHalf1x16(glm::packHalf1x16(f)) : f;
+}
+
+// ||H - sum_j s_j U(:, r_j) V(:, c_j)^T||^2 for the first `count` coefficients of `fit`, with
+// the values as they will be stored: the real error, where Parseval only estimates it.
+double exact_error(const float* pair, const HrdfTarget& target, const ExemplarFit& fit, std::size_t count,
+                   const CodecParams& p, int m1, int m2) {
+  const Eigen::Map<const RowMatrixF> u(pair, m1, m1);
+  const Eigen::Map<const RowMatrixF> v(pair + static_cast<std::size_t>(m1) * m1, m2, m2);
+  Matrix residual = target.h.cast<double>();
+  for (std::size_t j = 0; j < count; ++j)
+    residual.noalias() -= static_cast<double>(stored_value(fit.all.value[j], p)) * u.col(fit.all.row[j]).cast<double>() *
+                          v.col(fit.all.col[j]).cast<double>().transpose();
+  return residual.squaredNorm();
+}
+
+// Fits of one HRDF to each of the first `k` pairs of `dictionary`.
+std::vector<ExemplarFit> fit_all(std::span<const float> dictionary, std::uint32_t k, const HrdfTarget& target,
+                                 const CodecParams& p, int m1, int m2) {
+  std::vector<ExemplarFit> fits;
+  fits.reserve(k);
+  for (std::uint32_t a = 0; a < k; ++a) fits.push_back(fit_exemplar(dictionary.data() + pair_size(m1, m2) * a, target, p, m1, m2));
+  return fits;
+}
+
+// The index of the best fit: fewest coefficients, then least error (ties: lower index).
+std::size_t best_fit(const std::vector<ExemplarFit>& fits) {
+  std::size_t best = 0;
+  for (std::size_t a = 1; a < fits.size(); ++a)
+    if (fits[a].count < fits[best].count || (fits[a].count == fits[best].count && fits[a].error < fits[best].error)) best = a;
+  return best;
+}
+
+// Two exemplars whose errors on an HRDF differ by less than this fraction of its energy
+// (2^-20, about 1e-6) are interchangeable: that is the order of the error fp16 storage itself
+// adds (5e-7 of the energy measured on a lobe HRDF at 16 x 8; degenerate_cluster_test). On
+// the emitters of emissive_scene_test it keeps one exemplar where four cost 2.1 times the
+// bytes for 0.5 dB.
+constexpr double kInterchangeable = 1.0 / (1024.0 * 1024.0);
+
+// Quality of a whole dictionary on the whole cluster: the coefficients and the squared error
+// that encoding every HRDF would give.
+struct ClusterScore {
+  std::size_t coefficients = 0;
+  double error = 0.0;
+};
+
+ClusterScore score_dictionary(std::span<const float> dictionary, const HrdfSet& cluster, const CodecParams& p) {
+  ClusterScore score;
+  for (std::size_t i = 0; i < cluster.count(); ++i) {
+    const HrdfTarget target = target_of(cluster.hrdf(i), p, cluster.m1, cluster.m2);
+    const std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, cluster.m1, cluster.m2);
+    const ExemplarFit& best = fits[best_fit(fits)];
+    score.coefficients += best.count;
+    score.error += best.error;
+  }
+  return score;
+}
+
+// Reorders the exemplars of `dictionary` so that the first `useful` of them serve every HRDF of
+// the cluster as well as all k do: an HRDF is served by an exemplar that fits it with as few
+// coefficients as its best one and an error within its error budget or interchangeable with
+// the best (kInterchangeable). Greedy set cover: repeatedly take the exemplar serving the most
+// HRDFs not served yet. A cluster of one distinct HRDF (an emitter) needs one exemplar.
+TrainedDictionary order_by_use(std::vector<float> dictionary, const HrdfSet& cluster, const CodecParams& p) {
+  const std::size_t nc = cluster.count(), k = p.k;
+  std::vector<std::vector<char>> serves(k, std::vector<char>(nc, 0));
+  for (std::size_t i = 0; i < nc; ++i) {
+    const HrdfTarget target = target_of(cluster.hrdf(i), p, cluster.m1, cluster.m2);
+    const std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, cluster.m1, cluster.m2);
+    const ExemplarFit& best = fits[best_fit(fits)];
+    const double good_enough = std::max(target.budget, best.error + kInterchangeable * target.total);
+    for (std::size_t a = 0; a < k; ++a) serves[a][i] = fits[a].count <= best.count && fits[a].error <= good_enough;
+  }
+  std::vector<std::size_t> order;
+  std::vector<char> taken(k, 0), served(nc, 0);
+  std::size_t remaining = nc;
+  while (remaining > 0) {
+    std::size_t pick = k, most = 0;
+    for (std::size_t a = 0; a < k; ++a) {
+      if (taken[a]) continue;
+      std::size_t gain = 0;
+      for (std::size_t i = 0; i < nc; ++i) gain += !served[i] && serves[a][i];
+      if (gain > most) {
+        most = gain;
+        pick = a;
+      }
+    }
+    if (pick == k) break; // cannot happen: every HRDF's best exemplar serves it
+    taken[pick] = 1;
+    order.push_back(pick);
+    for (std::size_t i = 0; i < nc; ++i)
+      if (!served[i] && serves[pick][i]) {
+        served[i] = 1;
+        --remaining;
+      }
+  }
+  TrainedDictionary out;
+  out.useful = static_cast<std::uint32_t>(std::max<std::size_t>(order.size(), 1));
+  for (std::size_t a = 0; a < k; ++a)
+    if (!taken[a]) order.push_back(a);
+  const std::size_t pair = pair_size(cluster.m1, cluster.m2);
+  out.values.resize(dictionary.size());
+  for (std::size_t slot = 0; slot < k; ++slot)
+    std::copy_n(dictionary.begin() + static_cast<std::ptrdiff_t>(order[slot] * pair), pair,
+                out.values.begin() + static_cast<std::ptrdiff_t>(slot * pair));
   return out;
 }
 
@@ -249,86 +434,75 @@ public:
 
   std::uint32_t atoms(const CodecParams& p) const override { return p.k; }
 
-  std::vector<float> train(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed) const override {
+  TrainedDictionary train(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed) const override {
     return train_ceob(cluster, p, seed);
+  }
+
+  std::vector<float> keep_atoms(std::span<const float> dictionary, const CodecParams& p, int m1, int m2,
+                                std::uint32_t count) const override {
+    const std::size_t floats = pair_size(m1, m2) * std::min(count, p.k); // pairs are contiguous
+    return {dictionary.begin(), dictionary.begin() + static_cast<std::ptrdiff_t>(floats)};
   }
 
   HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf, const CodecParams& p, int m1,
                   int m2) const override {
     const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
-    const std::size_t pair = static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2;
+    const std::size_t pair = pair_size(m1, m2);
     if (hrdf.size() != m || dictionary.size() != pair * p.k)
       throw std::invalid_argument(fmt::format("CEOB: encode got {} values and a {}-float dictionary, expected {} and {}",
                                               hrdf.size(), dictionary.size(), m, pair * p.k));
-    const Eigen::Map<const RowMatrixF> h(hrdf.data(), m1, m2);
-    const double total = h.cast<double>().squaredNorm();
-    // Error budget: RMSE over the m values <= epsilon * peak, i.e. SSE <= m (epsilon peak)^2.
-    const double budget = static_cast<double>(m) * p.epsilon * p.epsilon * p.peak * p.peak;
-
-    HrdfCode best;
-    SparseS best_all;
-    std::size_t best_count = std::numeric_limits<std::size_t>::max();
-    double best_error = std::numeric_limits<double>::infinity();
-    for (std::uint32_t a = 0; a < p.k; ++a) {
-      const float* base = dictionary.data() + pair * a;
-      const Eigen::Map<const RowMatrixF> u(base, m1, m1);
-      const Eigen::Map<const RowMatrixF> v(base + static_cast<std::size_t>(m1) * m1, m2, m2);
-      const MatrixF proj = u.transpose() * h * v;
-      // Greedy nullification: with the coefficients sorted by magnitude, dropping the
-      // smallest ones costs exactly their squares (Parseval). Keep the shortest prefix whose
-      // dropped energy fits the budget, at most t long.
-      const std::size_t cap = std::min<std::size_t>(p.t, m);
-      const SparseS all = sparsify(proj, static_cast<std::uint32_t>(cap));
-      double kept = 0.0;
-      std::size_t count = 0;
-      double error = total;
-      while (count < cap && error > budget && all.value[count] != 0.0) {
-        kept += all.value[count] * all.value[count];
-        ++count;
-        error = std::max(0.0, total - kept);
-      }
-      if (count < best_count || (count == best_count && error < best_error)) {
-        best_count = count;
-        best_error = error;
-        best.exemplar = static_cast<std::uint16_t>(a);
-        best_all = all;
+    const HrdfTarget target = target_of(hrdf, p, m1, m2);
+    std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, m1, m2);
+    std::size_t best = best_fit(fits);
+    // Parseval is exact only for an exactly orthogonal pair; an fp16-rounded pair is orthogonal
+    // to about 1e-3, which biases each estimate by up to that fraction of the HRDF's energy:
+    // far more than the differences between good exemplars, and between the near-identical
+    // exemplars of a cluster of repeated HRDFs. Decide between the sparsest fits by their real
+    // error at storage precision instead (the estimate chose wrongly, by 35 dB, on a cluster of
+    // one HRDF; degenerate_cluster_test).
+    if (p.storage_fp16) {
+      double best_error = std::numeric_limits<double>::infinity();
+      for (std::size_t a = 0; a < fits.size(); ++a) {
+        if (fits[a].count != fits[best].count) continue;
+        fits[a].error = exact_error(dictionary.data() + pair * a, target, fits[a], fits[a].count, p, m1, m2);
+        if (fits[a].error < best_error) {
+          best_error = fits[a].error;
+          best = a;
+        }
       }
     }
-    if (budget > 0.0 && best_count > 0) best_count = verify_budget(dictionary, hrdf, p, m1, m2, best, best_all, best_count, budget);
-    best.coefficients.resize(best_count);
-    for (std::size_t j = 0; j < best_count; ++j)
-      best.coefficients[j] = {ceob_index(static_cast<std::uint32_t>(best_all.row[j]), static_cast<std::uint32_t>(best_all.col[j])),
-                              stored_value(best_all.value[j], p)};
-    return best;
+    const ExemplarFit& chosen = fits[best];
+    std::size_t count = chosen.count;
+    if (target.budget > 0.0 && count > 0)
+      count = verify_budget(dictionary.data() + pair * best, target, chosen, count, p, m1, m2);
+    HrdfCode code;
+    code.exemplar = static_cast<std::uint16_t>(best);
+    code.coefficients.resize(count);
+    for (std::size_t j = 0; j < count; ++j)
+      code.coefficients[j] = {ceob_index(static_cast<std::uint32_t>(chosen.all.row[j]), static_cast<std::uint32_t>(chosen.all.col[j])),
+                              stored_value(chosen.all.value[j], p)};
+    return code;
   }
 
 private:
-  static float stored_value(double v, const CodecParams& p) {
-    const auto f = static_cast<float>(v);
-    return p.storage_fp16 ? glm::unpackHalf1x16(glm::packHalf1x16(f)) : f;
-  }
-
   // Parseval is exact only for an exactly orthogonal pair and unrounded coefficients; the
   // stored pair and values are fp16. Measure the real error of the chosen prefix with the
   // values as they will be stored, and lengthen it (up to t) until epsilon holds, so the
   // threshold is a guarantee at storage precision.
-  static std::size_t verify_budget(std::span<const float> dictionary, std::span<const float> hrdf, const CodecParams& p,
-                                   int m1, int m2, const HrdfCode& best, const SparseS& all, std::size_t count,
-                                   double budget) {
-    const std::size_t pair = static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2;
-    const float* base = dictionary.data() + pair * best.exemplar;
-    const Eigen::Map<const RowMatrixF> u(base, m1, m1);
-    const Eigen::Map<const RowMatrixF> v(base + static_cast<std::size_t>(m1) * m1, m2, m2);
-    Matrix residual = Eigen::Map<const RowMatrixF>(hrdf.data(), m1, m2).cast<double>();
+  static std::size_t verify_budget(const float* pair, const HrdfTarget& target, const ExemplarFit& fit, std::size_t count,
+                                   const CodecParams& p, int m1, int m2) {
+    const Eigen::Map<const RowMatrixF> u(pair, m1, m1);
+    const Eigen::Map<const RowMatrixF> v(pair + static_cast<std::size_t>(m1) * m1, m2, m2);
+    Matrix residual = target.h.cast<double>();
     const auto subtract = [&](std::size_t j) {
-      residual.noalias() -= static_cast<double>(stored_value(all.value[j], p)) * u.col(all.row[j]).cast<double>() *
-                            v.col(all.col[j]).cast<double>().transpose();
+      residual.noalias() -= static_cast<double>(stored_value(fit.all.value[j], p)) * u.col(fit.all.row[j]).cast<double>() *
+                            v.col(fit.all.col[j]).cast<double>().transpose();
     };
     for (std::size_t j = 0; j < count; ++j) subtract(j);
-    while (residual.squaredNorm() > budget && count < all.value.size() && all.value[count] != 0.0) subtract(count++);
+    while (residual.squaredNorm() > target.budget && count < fit.all.value.size() && fit.all.value[count] != 0.0)
+      subtract(count++);
     return count;
   }
-
 
   std::size_t byte_cost(const EncodedPlane& plane) const override {
     std::uint32_t max_count = 0;
@@ -349,8 +523,8 @@ std::size_t ceob_training_size(std::size_t nc, const CodecParams& params) {
   return std::clamp<std::size_t>(std::max<std::size_t>(fraction, std::min<std::size_t>(nc, params.k)), 1, nc);
 }
 
-std::vector<float> train_ceob(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, CeobTrace* trace,
-                              bool record) {
+TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, CeobTrace* trace,
+                             bool record) {
   const std::size_t nc = cluster.count();
   if (nc == 0) throw std::invalid_argument("CEOB: cannot train on an empty cluster");
   const int m1 = cluster.m1, m2 = cluster.m2;
@@ -382,9 +556,7 @@ std::vector<float> train_ceob(const HrdfSet& cluster, const CodecParams& p, std:
   for (std::size_t a = 0; a < tr.ex.size(); ++a) {
     Exemplar& e = tr.ex[a];
     if (a < count) {
-      Eigen::BDCSVD<Matrix> svd(h[a], Eigen::ComputeFullU | Eigen::ComputeFullV);
-      e.u = svd.matrixU();
-      e.v = svd.matrixV();
+      std::tie(e.u, e.v) = singular_bases(h[a]);
     } else {
       e.u = random_orthogonal(m1, rng);
       e.v = random_orthogonal(m2, rng);
@@ -403,7 +575,8 @@ std::vector<float> train_ceob(const HrdfSet& cluster, const CodecParams& p, std:
   CeobTrace& out = trace ? *trace : local;
   out = {};
   out.training_size = count;
-  if (!(mean_energy > 0.0)) return pack_dictionary(tr.ex); // all-black cluster: any basis is exact
+  const std::vector<float> start = pack_dictionary(tr.ex);
+  if (!(mean_energy > 0.0)) return order_by_use(start, cluster, p); // all-black cluster: any basis is exact
 
   const auto note = [&](int level) {
     if (!record) return;
@@ -439,7 +612,20 @@ std::vector<float> train_ceob(const HrdfSet& cluster, const CodecParams& p, std:
     tr.beta *= kBetaGrowth;
   }
   out.binariness = tr.binariness();
-  return pack_dictionary(tr.ex);
+  // Deterministic annealing starts hot, where every exemplar is pulled towards every HRDF, and
+  // may settle in a worse minimum of Eq. 1 than the singular-basis start it began from (on a
+  // cluster of two distinct 16 x 8 HRDFs and k = 2 the start is exact to fp16, while the
+  // trained pairs left 2.4e-4 of the energy). Keep whichever encodes the whole cluster
+  // better, so that training never loses to its own start.
+  std::vector<float> trained = pack_dictionary(tr.ex);
+  const ClusterScore trained_score = score_dictionary(trained, cluster, p);
+  const ClusterScore start_score = score_dictionary(start, cluster, p);
+  const bool by_sparsity = p.epsilon > 0.0; // with a threshold, fewer coefficients is the goal
+  const bool start_wins = by_sparsity ? std::pair(start_score.coefficients, start_score.error) <
+                                            std::pair(trained_score.coefficients, trained_score.error)
+                                      : start_score.error < trained_score.error;
+  out.kept_start = start_wins;
+  return order_by_use(start_wins ? start : std::move(trained), cluster, p);
 }
 
 const Codec& ceob_codec() {

@@ -45,8 +45,26 @@ public:
 
   std::uint32_t atoms(const CodecParams& p) const override { return p.k; }
 
-  std::vector<float> train(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed) const override {
-    return train_cpca(cluster, p.k, seed).dictionary;
+  TrainedDictionary train(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed) const override {
+    CpcaModel model = train_cpca(cluster, p.k, seed);
+    // Components past the cluster's rank (zero eigenvalue) are an orthonormal completion whose
+    // coefficients are zero: the first `rank` serve as well as all k.
+    const auto rank = static_cast<std::uint32_t>(
+        std::count_if(model.eigenvalues.begin(), model.eigenvalues.end(), [](double lambda) { return lambda > 0.0; }));
+    return {std::move(model.dictionary), std::max(rank, 1u)};
+  }
+
+  std::vector<float> keep_atoms(std::span<const float> dictionary, const CodecParams& p, int m1, int m2,
+                                std::uint32_t count) const override {
+    const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
+    count = std::min(count, p.k);
+    std::vector<float> out(dictionary.begin(), dictionary.begin() + static_cast<std::ptrdiff_t>(m)); // the mean
+    out.reserve(m * (count + 1));
+    for (std::size_t a = 0; a < m; ++a) {
+      const float* row = dictionary.data() + m + a * p.k; // V(alpha, 0..k-1)
+      out.insert(out.end(), row, row + count);
+    }
+    return out;
   }
 
   HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf, const CodecParams& p, int m1,
@@ -63,7 +81,10 @@ public:
       const float* vrow = dictionary.data() + m + a * p.k;
       for (std::uint32_t j = 0; j < p.k; ++j) acc[j] += centred * vrow[j];
     }
-    for (std::uint32_t j = 0; j < p.k; ++j) code.coefficients[j] = {j, static_cast<float>(acc[j])};
+    // The stored basis is sqrt(m) V (storage scale): the projection onto it is sqrt(m) times
+    // the orthonormal coefficient, which is stored divided by sqrt(m), so divide by m.
+    const double m_inv = 1.0 / static_cast<double>(m);
+    for (std::uint32_t j = 0; j < p.k; ++j) code.coefficients[j] = {j, static_cast<float>(acc[j] * m_inv)};
     return code;
   }
 
@@ -130,11 +151,13 @@ CpcaModel train_cpca(const HrdfSet& cluster, std::uint32_t k, std::uint64_t seed
     model.eigenvalues.push_back(0.0);
   }
 
+  // Stored as sqrt(m) V so that coefficients are in radiance units (codec.h, storage scale).
+  const double storage_scale = std::sqrt(static_cast<double>(m));
   model.dictionary.resize(static_cast<std::size_t>(m) * (k + 1));
   for (Eigen::Index a = 0; a < m; ++a) model.dictionary[static_cast<std::size_t>(a)] = static_cast<float>(mean[a]);
   for (Eigen::Index a = 0; a < m; ++a)
     for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(k); ++j)
-      model.dictionary[static_cast<std::size_t>(m + a * k + j)] = static_cast<float>(V(a, j));
+      model.dictionary[static_cast<std::size_t>(m + a * k + j)] = static_cast<float>(storage_scale * V(a, j));
   return model;
 }
 

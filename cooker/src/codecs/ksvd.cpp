@@ -373,8 +373,21 @@ public:
 
   std::uint32_t atoms(const CodecParams& params) const override { return params.k; }
 
-  std::vector<float> train(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed) const override {
+  TrainedDictionary train(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed) const override {
     return train_ksvd(cluster, params, seed, nullptr);
+  }
+
+  std::vector<float> keep_atoms(std::span<const float> dictionary, const CodecParams& params, int m1, int m2,
+                                std::uint32_t count) const override {
+    const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
+    count = std::min(count, params.k);
+    std::vector<float> out;
+    out.reserve(m * count);
+    for (std::size_t a = 0; a < m; ++a) {
+      const float* row = dictionary.data() + a * params.k; // D(alpha, 0..k-1)
+      out.insert(out.end(), row, row + count);
+    }
+    return out;
   }
 
   HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf, const CodecParams& params, int m1,
@@ -382,7 +395,8 @@ public:
     const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
     if (hrdf.size() != m)
       throw std::invalid_argument(fmt::format("ksvd: encode got {} HRDF values, expected m1*m2 = {}", hrdf.size(), m));
-    return omp_encode(dictionary, params.k, hrdf, params.t);
+    // t may exceed k here: encode_plane keeps only the atoms the plane's clusters use.
+    return omp_encode(dictionary, params.k, hrdf, std::min(params.t, params.k));
   }
 
   // docs/codecs.md: per cluster K*m fp16 atom values; per HRDF a coefficient count and the
@@ -405,8 +419,8 @@ const Codec& ksvd_codec() {
   return codec;
 }
 
-std::vector<float> train_ksvd(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
-                              KsvdTrace* trace) {
+TrainedDictionary train_ksvd(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
+                             KsvdTrace* trace) {
   ksvd_codec().check(params, cluster.m1, cluster.m2);
   const std::size_t m = cluster.hrdf_size();
   if (cluster.values.empty() || cluster.values.size() % m != 0)
@@ -440,8 +454,27 @@ std::vector<float> train_ksvd(const HrdfSet& cluster, const CodecParams& params,
   }
   if (trace) *trace = std::move(local);
 
-  std::vector<float> out(m * static_cast<std::size_t>(atoms));
-  Eigen::Map<RowMajorFloat>(out.data(), mi, atoms) = s.d.cast<float>();
+  // Ordered by use: the atoms that the final codes of the cluster use, most used first, then
+  // the rest. An atom no code uses can go without changing any code (OMP never selects it),
+  // so a cluster of few distinct HRDFs needs few atoms (Codec::train).
+  sparse_coding(data, s, t);
+  std::vector<std::size_t> uses(static_cast<std::size_t>(atoms), 0);
+  for (const SparseCode& c : s.codes)
+    for (Index k : c.atoms) ++uses[static_cast<std::size_t>(k)];
+  std::vector<Index> order(static_cast<std::size_t>(atoms));
+  std::iota(order.begin(), order.end(), Index{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](Index a, Index b) { return uses[static_cast<std::size_t>(a)] > uses[static_cast<std::size_t>(b)]; });
+  TrainedDictionary out;
+  out.useful = static_cast<std::uint32_t>(std::max<std::ptrdiff_t>(
+      1, std::count_if(uses.begin(), uses.end(), [](std::size_t u) { return u > 0; })));
+  // Unit atoms stored as sqrt(m) d, so that coefficients are in radiance units (codec.h); OMP
+  // is invariant to the atoms' common scale except for the coefficients' 1 / sqrt(m).
+  const double scale = std::sqrt(static_cast<double>(m));
+  MatrixXd ordered(mi, atoms);
+  for (Index k = 0; k < atoms; ++k) ordered.col(k) = scale * s.d.col(order[static_cast<std::size_t>(k)]);
+  out.values.resize(m * static_cast<std::size_t>(atoms));
+  Eigen::Map<RowMajorFloat>(out.values.data(), mi, atoms) = ordered.cast<float>();
   return out;
 }
 

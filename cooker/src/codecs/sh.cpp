@@ -30,7 +30,9 @@ struct ShFit {
 // V S^+ U^T, the minimum-norm least-squares solution on the well-conditioned subspace.
 ShFit compute_fit(int m1, int m2, std::uint32_t t) {
   const Eigen::MatrixXd B = sh_design_matrix(m1, m2, t);
-  const Eigen::BDCSVD<Eigen::MatrixXd> svd(B, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  // Jacobi, not BDCSVD: Eigen 3.4.0's BDCSVD loses orthogonality of the singular vectors on
+  // rank-deficient input (ceob.cpp, full_svd), and high SH bands on the hemisphere are nearly so.
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(B, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd& s = svd.singularValues();
   const double threshold = sh_rank_cutoff() * s(0);
   Eigen::Index rank = 0;
@@ -89,7 +91,12 @@ public:
   std::uint32_t atoms(const CodecParams& params) const override { return params.t; }
 
   // The basis is analytic: dictionary_size(Method::sh, ...) == 0.
-  std::vector<float> train(const HrdfSet&, const CodecParams&, std::uint64_t) const override { return {}; }
+  TrainedDictionary train(const HrdfSet&, const CodecParams& params, std::uint64_t) const override {
+    return {{}, params.t};
+  }
+  std::vector<float> keep_atoms(std::span<const float>, const CodecParams&, int, int, std::uint32_t) const override {
+    return {};
+  }
 
   // All t coefficients in band order (index j ascending), so an LOD prefix is a band-limited
   // truncation (encoded_plane.h).

@@ -47,7 +47,7 @@ void check_sparsity(const std::string& where, const std::array<std::uint32_t, 3>
 struct ObjectSettings {
   std::size_t clusters;
   std::optional<std::uint32_t> exemplars;
-  std::array<std::uint32_t, 3> sparsity;
+  std::optional<std::array<std::uint32_t, 3>> sparsity; // unset: the defaults (encode_params)
   double epsilon;
   BakeParams bake;
 };
@@ -76,12 +76,17 @@ SlfEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o, Me
   p.options = {.seed = s.seed, .threads = s.threads, .round_to_fp16 = true};
   for (int plane = 0; plane < 3; ++plane) {
     CodecParams& c = p.planes[plane].codec;
-    c.t = o.sparsity[plane];
+    // t: as set; by default the paper's, except that K-SVD's t follows a k the user set
+    // (`--exemplars 4` alone must not ask K-SVD for 32 coefficients of 4 atoms).
+    const std::uint32_t default_t = method == Method::ksvd && o.exemplars
+                                        ? std::min(kDefaultSparsity[plane], *o.exemplars)
+                                        : kDefaultSparsity[plane];
+    c.t = o.sparsity ? (*o.sparsity)[plane] : default_t;
     c.epsilon = method == Method::ceob ? o.epsilon : 0.0;
     // k: CEOB exemplar pairs, CPCA components (= t, coefficients per HRDF), K-SVD atoms.
-    c.k = method == Method::cpca   ? o.sparsity[plane]
+    c.k = method == Method::cpca   ? c.t
           : o.exemplars            ? *o.exemplars
-          : method == Method::ksvd ? std::max(kDefaultKsvdAtoms, 2 * o.sparsity[plane])
+          : method == Method::ksvd ? std::max(kDefaultKsvdAtoms, 2 * c.t)
                                    : kDefaultCeobExemplars;
     c.storage_fp16 = true;
     p.planes[plane].subsample_2x = plane > 0 && s.chroma_subsample;
@@ -123,7 +128,7 @@ void check_cook_settings(const CookSettings& s) {
   if (s.output_dir.empty()) bad_setting("output", "no output folder given");
   in_range<std::size_t>("clusters", s.clusters, 1, kMaxClusters);
   if (s.exemplars) in_range<std::uint32_t>("exemplars", *s.exemplars, 1, kMaxExemplars);
-  check_sparsity("sparsity", s.sparsity);
+  if (s.sparsity) check_sparsity("sparsity", *s.sparsity);
   if (!(s.epsilon >= 0.0 && s.epsilon <= 1.0)) bad_setting("error", fmt::format("{} is out of range [0, 1]", s.epsilon));
   in_range("lod_levels", s.lod_levels, 1, kMaxLodLevels);
   in_range("angular", s.bake.m1, 1, kMaxAngular);
@@ -355,7 +360,7 @@ private:
       enc.method = method;
       enc.clusters = j.params.clusters;
       for (int p = 0; p < 3; ++p) enc.k[p] = j.params.planes[p].codec.k;
-      enc.sparsity = w.settings.sparsity;
+      for (int p = 0; p < 3; ++p) enc.sparsity[p] = j.params.planes[p].codec.t;
       enc.epsilon = method == Method::ceob ? w.settings.epsilon : 0.0;
       enc.raw_bytes = raw_bytes_fp16(w.raw);
 
@@ -373,6 +378,14 @@ private:
           encoded = encode_slf(w.raw, j.params, w.clusters, [&](int) { step("encode", item, i, jobs_.size()); });
         } catch (const std::invalid_argument& e) {
           object_error(w, e);
+        } catch (const std::logic_error& e) {
+          throw CookError(CookErrorKind::internal, scene_file_, fmt::format("object '{}' {}", w.samples.name, method_name(method)),
+                          e.what());
+        } catch (const CookCancelled&) {
+          throw;
+        } catch (const std::runtime_error& e) { // radiance beyond fp16: the scene's units
+          throw CookError(CookErrorKind::invalid_input, scene_file_,
+                          fmt::format("object '{}' {}", w.samples.name, method_name(method)), e.what());
         }
         ++report_.encodes;
         enc.seconds = encoded.seconds;
@@ -387,6 +400,7 @@ private:
       }
       std::array<EncodedPlane, 3> planes;
       for (int p = 0; p < 3; ++p) {
+        enc.k_used[p] = object.planes[p].encoded.atoms;
         enc.planes[p] = metrics_of(object.planes[p].metrics);
         enc.bytes[p] = object.planes[p].metrics.bytes;
         planes[p] = object.planes[p].encoded;
@@ -540,6 +554,7 @@ std::string cook_report_json(const CookReport& report) {
       const std::size_t plane_raw = e.raw_bytes / 3; // fp16, n x m1 x m2 per plane
       for (int p = 0; p < 3; ++p) {
         json jp{{"k", e.k[p]},
+                {"k_used", e.k_used[p]},
                 {"t", e.sparsity[p]},
                 {"raw_bytes", plane_raw},
                 {"bytes", e.bytes[p]},

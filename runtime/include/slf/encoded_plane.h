@@ -6,10 +6,15 @@
 // Dictionary layout of one cluster, by method (k = `atoms`, m = m1*m2):
 //   CEOB  k exemplar pairs, each U (m1 x m1, row-major, U(xi1, r)) then V (m2 x m2,
 //         row-major, V(xi2, c)); H = U S V^T (Eq. 1, 4).
-//   CPCA  the mean mu (m values), then V (m x k, row-major, V(alpha, j)), orthonormal
+//   CPCA  the mean mu (m values), then V (m x k, row-major, V(alpha, j)), orthogonal
 //         columns (Eq. 3). Coefficients are projections onto V, so V is not scaled by the
 //         singular values; the product is the same as the paper's.
-//   K-SVD D (m x k, row-major, D(alpha, atom)), unit-norm atoms.
+//   K-SVD D (m x k, row-major, D(alpha, atom)).
+// Storage scale: the cooker stores orthonormal factors scaled so that coefficients are in
+// radiance units — CEOB sqrt(m1) U and sqrt(m2) V, CPCA sqrt(m) V, K-SVD atoms of norm
+// sqrt(m) — so a coefficient fits fp16 wherever the radiance does (a constant HRDF of
+// radiance L has the single coefficient L). The decoders do not depend on it: the product
+// is the same; only Parseval carries a factor m (dropping a CEOB coefficient s costs m s^2).
 //   SH    no dictionary: the real SH basis is analytic (sh_basis.h); one cluster, empty.
 // Coefficient index, by method:
 //   CEOB  (r << 16) | c, the position of the non-zero in S (Eq. 4's S(t,1), S(t,2)); packed

@@ -23,17 +23,18 @@ constexpr int kM1 = 16, kM2 = 8;
 
 CodecParams small_params() { return {.k = 4, .t = 8, .epsilon = 0.0, .peak = 4.0}; }
 
+// Stored at the storage scale (codec.h): sqrt(m1) U and sqrt(m2) V with U, V orthogonal.
 TEST(Ceob, TrainedExemplarsAreOrthogonal) {
   const HrdfPlane p = lobe_plane(48, kM1, kM2, 1);
   const CodecParams params = small_params();
-  const std::vector<float> dict = train_ceob(as_set(p), params, 7);
+  const std::vector<float> dict = train_ceob(as_set(p), params, 7).values;
   ASSERT_EQ(dict.size(), dictionary_size(Method::ceob, kM1, kM2, params.k));
   const std::size_t pair = kM1 * kM1 + kM2 * kM2;
   for (std::uint32_t a = 0; a < params.k; ++a) {
     const Eigen::Map<const RowMatrix> u(dict.data() + a * pair, kM1, kM1);
     const Eigen::Map<const RowMatrix> v(dict.data() + a * pair + kM1 * kM1, kM2, kM2);
-    EXPECT_LT((u.cast<double>().transpose() * u.cast<double>() - Eigen::MatrixXd::Identity(kM1, kM1)).norm(), 1e-5);
-    EXPECT_LT((v.cast<double>().transpose() * v.cast<double>() - Eigen::MatrixXd::Identity(kM2, kM2)).norm(), 1e-5);
+    EXPECT_LT((u.cast<double>().transpose() * u.cast<double>() / kM1 - Eigen::MatrixXd::Identity(kM1, kM1)).norm(), 1e-5);
+    EXPECT_LT((v.cast<double>().transpose() * v.cast<double>() / kM2 - Eigen::MatrixXd::Identity(kM2, kM2)).norm(), 1e-5);
   }
 }
 
@@ -70,8 +71,9 @@ TEST(Ceob, ParsevalDroppedEnergyIsTheReconstructionError) {
   for (std::size_t i = 0; i < p.n; ++i) {
     double total = 0.0, kept = 0.0, error = 0.0;
     for (float v : p.hrdf(i)) total += static_cast<double>(v) * v;
+    // Stored coefficients are S / sqrt(m1 m2) (the storage scale): each carries m times its square.
     for (std::uint64_t j = e.coefficient_offset[i]; j < e.coefficient_offset[i + 1]; ++j)
-      kept += static_cast<double>(e.coefficients[j].value) * e.coefficients[j].value;
+      kept += static_cast<double>(kM1 * kM2) * e.coefficients[j].value * e.coefficients[j].value;
     decode_hrdf(e, i, rec);
     for (std::size_t a = 0; a < rec.size(); ++a) error += std::pow(static_cast<double>(p.hrdf(i)[a]) - rec[a], 2);
     EXPECT_NEAR(error, total - kept, 1e-4 * total) << "HRDF " << i;
@@ -141,11 +143,12 @@ TEST(Ceob, PicksTheSparsestExemplar) {
   const double c = std::cos(0.7), s = std::sin(0.7);
   rot.block<2, 2>(0, 0) << c, -s, s, c;
   rot.block<2, 2>(2, 2) << c, s, -s, c;
+  // At the storage scale (codec.h): sqrt(m1) U and sqrt(m2) V, so coefficients are S / sqrt(m1 m2).
   for (const Eigen::MatrixXd* u : std::initializer_list<const Eigen::MatrixXd*>{&rot, nullptr}) {
     const Eigen::MatrixXd m = u ? *u : Eigen::MatrixXd::Identity(4, 4);
     for (int pass = 0; pass < 2; ++pass) // U then V
       for (int r = 0; r < 4; ++r)
-        for (int q = 0; q < 4; ++q) dict.push_back(static_cast<float>(m(r, q)));
+        for (int q = 0; q < 4; ++q) dict.push_back(2.0f * static_cast<float>(m(r, q)));
   }
   std::vector<float> h(16, 0.0f);
   h[1 * 4 + 2] = 5.0f;
@@ -155,7 +158,7 @@ TEST(Ceob, PicksTheSparsestExemplar) {
   EXPECT_EQ(code.exemplar, 1);
   ASSERT_EQ(code.coefficients.size(), 2u);
   EXPECT_EQ(code.coefficients[0].index, ceob_index(1, 2));
-  EXPECT_FLOAT_EQ(code.coefficients[0].value, 5.0f);
+  EXPECT_FLOAT_EQ(code.coefficients[0].value, 5.0f / 4.0f);
 }
 
 TEST(Ceob, DeterministicForAnyThreadCount) {

@@ -25,7 +25,7 @@ Eigen::MatrixXd centred(const HrdfPlane& p) {
 // trailing singular values of the centred data (Eigen's SVD as the oracle).
 void expect_equals_svd_truncation(const HrdfPlane& p, std::uint32_t k) {
   const Eigen::MatrixXd f = centred(p);
-  const Eigen::BDCSVD<Eigen::MatrixXd> svd(f);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(f);
   const Eigen::VectorXd sigma = svd.singularValues();
   double tail = 0.0;
   for (Eigen::Index j = k; j < sigma.size(); ++j) tail += sigma[j] * sigma[j];
@@ -60,7 +60,7 @@ TEST(Cpca, ComponentsAreOrthonormalEvenBeyondTheRank) {
   const Eigen::Index m = 32;
   const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> v(
       model.dictionary.data() + m, m, 10);
-  const Eigen::MatrixXd gram = v.cast<double>().transpose() * v.cast<double>();
+  const Eigen::MatrixXd gram = v.cast<double>().transpose() * v.cast<double>() / static_cast<double>(m); // stored as sqrt(m) V
   EXPECT_LT((gram - Eigen::MatrixXd::Identity(10, 10)).norm(), 1e-5);
   for (std::size_t j = 4; j < 10; ++j) EXPECT_NEAR(model.eigenvalues[j], 0.0, 1e-9);
   // With k >= rank the reconstruction is exact.

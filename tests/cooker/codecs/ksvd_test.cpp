@@ -116,12 +116,13 @@ double relative_encoding_error(const HrdfSet& set, const std::vector<float>& d, 
   return std::sqrt(err / norm);
 }
 
-void expect_unit_atoms(const std::vector<float>& d, int m, int k) {
+// Unit atoms at the storage scale (codec.h): norm sqrt(m).
+void expect_storage_norm_atoms(const std::vector<float>& d, int m, int k) {
   ASSERT_EQ(d.size(), static_cast<std::size_t>(m) * k);
   for (int a = 0; a < k; ++a) {
     double norm = 0.0;
     for (int r = 0; r < m; ++r) norm += static_cast<double>(d[r * k + a]) * d[r * k + a];
-    EXPECT_NEAR(std::sqrt(norm), 1.0, 1e-5) << "atom " << a;
+    EXPECT_NEAR(std::sqrt(norm / m), 1.0, 1e-5) << "atom " << a;
   }
 }
 
@@ -153,12 +154,12 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnNoisySparseData) {
   const std::vector<float> hidden = random_dictionary(m, k, rng);
   const std::vector<float> values = sparse_data(hidden, m, k, n, t, 0.02, rng);
   KsvdTrace trace;
-  const std::vector<float> d = train_ksvd(make_set(values, m1, m2), ksvd_params(k, t, 20), 5, &trace);
+  const std::vector<float> d = train_ksvd(make_set(values, m1, m2), ksvd_params(k, t, 20), 5, &trace).values;
   ASSERT_EQ(trace.error_per_iteration.size(), 20u);
   expect_non_increasing(trace);
   // It learns something, too: well below the first iteration's error.
   EXPECT_LT(trace.error_per_iteration.back(), 0.25 * trace.error_per_iteration.front());
-  expect_unit_atoms(d, m, k);
+  expect_storage_norm_atoms(d, m, k);
 }
 
 TEST(KsvdTraining, ErrorNeverIncreasesOnLobes) {
@@ -167,11 +168,11 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnLobes) {
   const std::vector<float> values = lobe_data(m1, m2, n, rng);
   for (std::uint32_t t : {1u, 3u, 8u}) {
     KsvdTrace trace;
-    const std::vector<float> d = train_ksvd(make_set(values, m1, m2), ksvd_params(k, t, 12), 3, &trace);
+    const std::vector<float> d = train_ksvd(make_set(values, m1, m2), ksvd_params(k, t, 12), 3, &trace).values;
     ASSERT_EQ(trace.error_per_iteration.size(), 12u);
     expect_non_increasing(trace);
     EXPECT_LT(trace.error_per_iteration.back(), trace.error_per_iteration.front()) << "t = " << t;
-    expect_unit_atoms(d, m, k);
+    expect_storage_norm_atoms(d, m, k);
   }
 }
 
@@ -185,7 +186,7 @@ TEST(KsvdTraining, ReconstructsExactlySparseData) {
   const std::vector<float> values = sparse_data(hidden, m, k, n, t, 0.0, rng);
   const HrdfSet set = make_set(values, m1, m2);
   KsvdTrace trace;
-  const std::vector<float> d = train_ksvd(set, ksvd_params(k, t, 50), 1, &trace);
+  const std::vector<float> d = train_ksvd(set, ksvd_params(k, t, 50), 1, &trace).values;
   expect_non_increasing(trace);
   EXPECT_LT(relative_encoding_error(set, d, k, t), 1e-2);
   // The trace agrees: the training error is small relative to ||Y||^2.
@@ -194,18 +195,18 @@ TEST(KsvdTraining, ReconstructsExactlySparseData) {
   EXPECT_LT(std::sqrt(trace.error_per_iteration.back() / energy), 1e-2);
 }
 
-TEST(KsvdTraining, AtomsAreUnitNormInEveryRegime) {
+TEST(KsvdTraining, AtomsHaveTheStorageNormInEveryRegime) {
   Rng rng(31);
   const int m1 = 4, m2 = 4, m = 16;
   const std::vector<float> lobes = lobe_data(m1, m2, 40, rng);
-  expect_unit_atoms(train_ksvd(make_set(lobes, m1, m2), ksvd_params(10, 2, 5), 1), m, 10);
-  expect_unit_atoms(train_ksvd(make_set(lobes, m1, m2), ksvd_params(10, 2, 0), 1), m, 10); // initialisation
+  expect_storage_norm_atoms(train_ksvd(make_set(lobes, m1, m2), ksvd_params(10, 2, 5), 1).values, m, 10);
+  expect_storage_norm_atoms(train_ksvd(make_set(lobes, m1, m2), ksvd_params(10, 2, 0), 1).values, m, 10); // initialisation
   // Fewer HRDFs than atoms, and all-zero HRDFs: random and re-seeded atoms.
   const std::vector<float> few(lobes.begin(), lobes.begin() + 3 * m);
-  expect_unit_atoms(train_ksvd(make_set(few, m1, m2), ksvd_params(10, 2, 5), 1), m, 10);
+  expect_storage_norm_atoms(train_ksvd(make_set(few, m1, m2), ksvd_params(10, 2, 5), 1).values, m, 10);
   const std::vector<float> zeros(5 * m, 0.0f);
   KsvdTrace trace;
-  expect_unit_atoms(train_ksvd(make_set(zeros, m1, m2), ksvd_params(6, 2, 3), 1, &trace), m, 6);
+  expect_storage_norm_atoms(train_ksvd(make_set(zeros, m1, m2), ksvd_params(6, 2, 3), 1, &trace).values, m, 6);
   EXPECT_EQ(trace.replaced_atoms, 3u * 6u); // nothing is ever used
   EXPECT_EQ(trace.error_per_iteration.back(), 0.0);
 }
@@ -217,7 +218,7 @@ TEST(KsvdTraining, ClusterSmallerThanDictionaryIsRepresentedExactly) {
   const std::vector<float> values = lobe_data(m1, m2, n, rng);
   const HrdfSet set = make_set(values, m1, m2);
   KsvdTrace trace;
-  const std::vector<float> d = train_ksvd(set, ksvd_params(k, 2, 4), 9, &trace);
+  const std::vector<float> d = train_ksvd(set, ksvd_params(k, 2, 4), 9, &trace).values;
   expect_non_increasing(trace);
   EXPECT_GT(trace.replaced_atoms, 0u); // the k - n spare atoms are unused and re-seeded
   EXPECT_LT(relative_encoding_error(set, d, k, 2), 1e-5);
@@ -230,23 +231,23 @@ TEST(KsvdTraining, DeterministicInSeed) {
   const HrdfSet set = make_set(values, m1, m2);
   const CodecParams p = ksvd_params(k, t, 6);
   KsvdTrace trace_a, trace_b;
-  const std::vector<float> a = train_ksvd(set, p, 77, &trace_a);
+  const std::vector<float> a = train_ksvd(set, p, 77, &trace_a).values;
   // The same data at another address: results must not depend on memory alignment.
   std::vector<float> shifted(values.size() + 1);
   std::copy(values.begin(), values.end(), shifted.begin() + 1);
   const std::vector<float> b =
-      train_ksvd(make_set(std::vector<float>(shifted.begin() + 1, shifted.end()), m1, m2), p, 77, &trace_b);
+      train_ksvd(make_set(std::vector<float>(shifted.begin() + 1, shifted.end()), m1, m2), p, 77, &trace_b).values;
   HrdfSet offset_set = set;
   offset_set.values = std::span<const float>(shifted).subspan(1);
-  const std::vector<float> b2 = train_ksvd(offset_set, p, 77);
+  const std::vector<float> b2 = train_ksvd(offset_set, p, 77).values;
   EXPECT_EQ(a, b);
   EXPECT_EQ(a, b2);
   EXPECT_EQ(trace_a.error_per_iteration, trace_b.error_per_iteration);
   for (std::size_t i = 0; i < set.count(); ++i)
     EXPECT_EQ(ksvd_codec().encode(a, set.hrdf(i), p, m1, m2).coefficients,
               ksvd_codec().encode(b, set.hrdf(i), p, m1, m2).coefficients);
-  EXPECT_NE(a, train_ksvd(set, p, 78));
-  EXPECT_EQ(ksvd_codec().train(set, p, 77), a); // the codec is train_ksvd
+  EXPECT_NE(a, train_ksvd(set, p, 78).values);
+  EXPECT_EQ(ksvd_codec().train(set, p, 77).values, a); // the codec is train_ksvd
 }
 
 TEST(KsvdTraining, RejectsMalformedInput) {
@@ -372,7 +373,7 @@ TEST(KsvdCodec, DecodeMatchesDictionaryTimesCode) {
   const std::vector<float> values = lobe_data(m1, m2, n, rng);
   const HrdfSet set = make_set(values, m1, m2);
   // Two clusters (even and odd HRDFs, each with its own dictionary) so offsets matter.
-  const std::vector<float> d0 = ksvd_codec().train(set, p, 1);
+  const std::vector<float> d0 = ksvd_codec().train(set, p, 1).values;
   const std::vector<float> d1 = random_dictionary(m, k, rng);
   const std::vector<float>* dictionaries[2] = {&d0, &d1};
 

@@ -112,7 +112,7 @@ TEST(ShCodec, Interface) {
     EXPECT_EQ(dictionary_size(Method::sh, 32, 16, t), 0u);
   }
   const std::vector<float> values(3 * 32 * 16, 1.0f);
-  EXPECT_TRUE(codec.train(HrdfSet{values, 32, 16}, params_with_t(16), 7).empty());
+  EXPECT_TRUE(codec.train(HrdfSet{values, 32, 16}, params_with_t(16), 7).values.empty());
 }
 
 // (a) A series over the first t basis functions, sampled at the cell centres, is recovered

@@ -148,11 +148,11 @@ TEST_F(CookTest, EveryMethodCooksAnAssetThatDecodesToTheEncodersReconstruction) 
             if ((s.methods[m] == Method::ceob || s.methods[m] == Method::ksvd) && rank > 0) {
               EXPECT_LE(std::abs(e.coefficients[j].value), std::abs(e.coefficients[j - 1].value));
             }
-            if (rank >= kept) dropped += double(e.coefficients[j].value) * e.coefficients[j].value;
+            if (rank >= kept) dropped += double(e.m1 * e.m2) * e.coefficients[j].value * e.coefficients[j].value;
           }
-        // CEOB's exemplars are orthonormal, so (Parseval) cutting a level adds exactly the
-        // squares of the dropped coefficients to the error; fp16 pairs are orthonormal to
-        // about 1e-3.
+        // CEOB's exemplars are orthogonal, so (Parseval) cutting a level adds exactly the
+        // squares of the dropped coefficients to the error, m1 m2 times the stored squares at
+        // the storage scale (codec.h); fp16 pairs are orthogonal to about 1e-3.
         if (s.methods[m] == Method::ceob) {
           const double sse0 = enc.lod[0].planes[p].sum_squared_error, sse1 = enc.lod[1].planes[p].sum_squared_error;
           EXPECT_NEAR(sse1, sse0 + dropped, 0.01 * (sse0 + dropped) + 1e-9) << "object " << o << " plane " << p;
@@ -284,7 +284,7 @@ TEST_F(CookTest, FailuresAndCancelsLeaveExistingOutputsIntact) {
     EXPECT_NE(std::string(e.what()).find("'Floor'"), std::string::npos) << e.what(); // lists the real names
   }
   CookSettings range = s;
-  range.sparsity[1] = 0;
+  (*range.sparsity)[1] = 0;
   EXPECT_THROW(cook_scene(range), CookError);
 
   // Cancel at each stage in turn, the write stage included: nothing changes, no temporaries stay.

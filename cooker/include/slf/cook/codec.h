@@ -21,6 +21,11 @@
 namespace slf::cook {
 
 // Parameters of one plane's encoding, with the paper's names (docs/codecs.md).
+//
+// Storage scale: orthonormal atoms are stored scaled so that coefficients come out in radiance
+// units (an HRDF's RMS, not its Frobenius norm, which is sqrt(m1 m2) times larger): a constant
+// HRDF of radiance L at 32 x 16 gets the coefficient L, not 22.6 L, so every radiance that fits
+// fp16 gives coefficients that fit too (encoded_plane.h states the scale per method).
 struct CodecParams {
   // k: exemplar pairs (CEOB), principal components (CPCA), dictionary atoms (K-SVD).
   std::uint32_t k = 16;
@@ -57,6 +62,16 @@ struct HrdfCode {
   std::vector<Coefficient> coefficients;
 };
 
+// One cluster's dictionary as train() returns it: atoms(params) atoms in the EncodedPlane
+// layout, ordered so that the first `useful` of them serve every HRDF of the cluster as well
+// as all of them do (to storage precision, or within the error threshold). A cluster with
+// fewer distinct HRDFs than k (an emitter, a black object) has useful < k; encode_plane keeps
+// only as many atoms as the plane's clusters need (keep_atoms) and reports that k.
+struct TrainedDictionary {
+  std::vector<float> values;
+  std::uint32_t useful = 0; // >= 1 for a non-empty dictionary
+};
+
 class Codec {
 public:
   virtual ~Codec() = default;
@@ -71,9 +86,14 @@ public:
   virtual bool uses_clusters() const { return true; }
   // EncodedPlane::atoms for these parameters.
   virtual std::uint32_t atoms(const CodecParams& params) const = 0;
-  // Learns one cluster's dictionary: dictionary_size(method(), m1, m2, atoms(params)) floats.
-  // `cluster` holds at least one HRDF. Deterministic in `seed`.
-  virtual std::vector<float> train(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed) const = 0;
+  // Learns one cluster's dictionary: dictionary_size(method(), m1, m2, atoms(params)) floats,
+  // always finite, whatever the data (identical, constant, zero, rank-deficient HRDFs; one
+  // HRDF; huge dynamic range). `cluster` holds at least one HRDF. Deterministic in `seed`.
+  virtual TrainedDictionary train(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed) const = 0;
+  // The first `count` atoms of a dictionary from train() with `params` (count <= its atoms),
+  // in the layout of a dictionary of `count` atoms; encode() then takes params with k = count.
+  virtual std::vector<float> keep_atoms(std::span<const float> dictionary, const CodecParams& params, int m1, int m2,
+                                        std::uint32_t count) const = 0;
   // Encodes one HRDF (m1*m2 values) against a dictionary from train() with the same params.
   // Coefficients come out in LOD order. Throws std::invalid_argument on mismatched sizes.
   virtual HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf,

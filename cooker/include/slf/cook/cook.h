@@ -32,6 +32,7 @@ inline constexpr int kMaxSpp = 1 << 20;
 inline constexpr int kMaxLodLevels = 17; // lod_level_count(kMaxSparsity)
 inline constexpr std::uint32_t kDefaultCeobExemplars = 16;
 inline constexpr std::uint32_t kDefaultKsvdAtoms = 64; // at least; 2 t where that is more
+inline constexpr std::array<std::uint32_t, 3> kDefaultSparsity{32, 16, 16}; // the paper's t (Y, Cb, Cr)
 
 // Per-object settings that replace the scene-wide ones for one object (the config's
 // "objects" table, keyed by object name: the glTF node's name, else the mesh's). Unset fields
@@ -53,7 +54,9 @@ struct CookSettings {
   // k: CEOB exemplar pairs, K-SVD atoms. Unset: CEOB 16 (the paper's), K-SVD max(64, 2 t) per
   // plane (K-SVD needs k >= t). CPCA always uses k = t components.
   std::optional<std::uint32_t> exemplars;
-  std::array<std::uint32_t, 3> sparsity{32, 16, 16};  // t per plane (Y, Cb, Cr)
+  // t per plane (Y, Cb, Cr). Unset: kDefaultSparsity, except for K-SVD with `exemplars` set,
+  // whose t is then at most k (K-SVD needs t <= k).
+  std::optional<std::array<std::uint32_t, 3>> sparsity;
   double epsilon = 0.0;                               // CEOB error threshold (docs/codecs.md)
   bool chroma_subsample = false;                      // encode Cb, Cr at half angular resolution
   int lod_levels = 4;                                 // LOD levels measured and advertised, >= 1
@@ -103,7 +106,10 @@ struct CookObjectReport {
   struct Encoding {
     Method method = Method::ceob;
     std::size_t clusters = 0;  // tau as used (at most the HRDF count)
-    std::array<std::uint32_t, 3> k{}; // k per plane as used (CPCA: t; K-SVD's default differs per plane)
+    std::array<std::uint32_t, 3> k{}; // k per plane as requested (CPCA: t; K-SVD's default differs per plane)
+    // k per plane as stored: at most k, fewer where no cluster needs more (an emitter's
+    // near-constant HRDFs need one exemplar; Codec::train). For SH, its t basis functions.
+    std::array<std::uint32_t, 3> k_used{};
     std::array<std::uint32_t, 3> sparsity{};
     double epsilon = 0.0;
     std::array<PlaneMetrics, 3> planes;

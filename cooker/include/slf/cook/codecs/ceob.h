@@ -15,7 +15,13 @@
 // Testing (encode) projects an HRDF onto every exemplar pair of its cluster, nullifies the
 // smallest coefficients greedily while the error stays within epsilon (docs/codecs.md), and
 // keeps the pair that gives the sparsest result with the least error. Orthogonality makes
-// the error of dropping coefficients the sum of their squares, so no reconstruction is needed.
+// the error of dropping coefficients the sum of their squares, so no reconstruction is needed
+// to find the prefix; between the sparsest pairs, the real error at fp16 storage precision
+// decides (a rounded pair is only orthogonal to about 1e-3).
+//
+// Training ends by keeping the better of the trained pairs and their singular-basis start on
+// the whole cluster, and orders the pairs by use (Codec::train): a cluster of one distinct
+// HRDF needs one pair, and encode_plane stores no more than the plane's clusters need.
 #pragma once
 
 #include <cstdint>
@@ -39,12 +45,14 @@ struct CeobTrace {
   double binariness = 0.0; // ||M - round(M)||^2 / n_train at the end
   bool converged = false;  // binariness fell below membership_tolerance within the level cap
   std::size_t training_size = 0;
+  bool kept_start = false; // the singular-basis start encoded the cluster better than training
 };
 
 // Trains one cluster's exemplars: the dictionary in the EncodedPlane CEOB layout (k pairs,
-// each U then V, row-major). `record` fills trace->free_energy (slower). Deterministic in seed.
-std::vector<float> train_ceob(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
-                              CeobTrace* trace = nullptr, bool record = false);
+// each sqrt(m1) U then sqrt(m2) V, row-major), ordered by use (Codec::train). `record` fills
+// trace->free_energy (slower). Deterministic in seed.
+TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
+                             CeobTrace* trace = nullptr, bool record = false);
 
 // Number of HRDFs of a cluster of nc that CEOB trains on: ceil(train_fraction * nc), but at
 // least min(nc, k) so that every exemplar can attract data.

@@ -18,7 +18,7 @@ namespace slf::cook {
 const Codec& cpca_codec();
 
 // The cluster's mean and k orthonormal components in the EncodedPlane CPCA layout (m mean
-// values, then V as m x k row-major), plus the eigenvalues (squared singular values of the
+// values, then sqrt(m) V as m x k row-major: the storage scale of codec.h), plus the eigenvalues (squared singular values of the
 // centred data) found for each component, largest first.
 struct CpcaModel {
   std::vector<float> dictionary;

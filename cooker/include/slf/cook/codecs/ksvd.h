@@ -52,8 +52,10 @@ struct KsvdTrace {
   std::uint32_t swapped_atoms = 0;
 };
 
-// Trains one cluster's dictionary: m x params.k floats, row-major D(alpha, atom), unit-norm
-// atoms (m = cluster.hrdf_size()). params.t atoms per training HRDF, params.ksvd_iterations
+// Trains one cluster's dictionary: m x params.k floats, row-major D(alpha, atom), atoms of
+// norm sqrt(m) (unit atoms at the storage scale of codec.h; m = cluster.hrdf_size()), ordered
+// by use: the atoms the cluster's final codes use, most used first (TrainedDictionary::useful
+// of them), then the unused ones. params.t atoms per training HRDF, params.ksvd_iterations
 // iterations.
 // Initialisation: params.k distinct training HRDFs chosen with Rng(seed), normalised (the
 // usual choice, Aharon et al. 2006 Section V). A cluster with fewer HRDFs than atoms, or
@@ -64,11 +66,11 @@ struct KsvdTrace {
 // all zero; this never changes the error.
 // Preconditions: codec check() passed for (params, m1, m2) and cluster.count() >= 1; throws
 // std::invalid_argument otherwise. `trace`, when not null, is overwritten.
-std::vector<float> train_ksvd(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
-                              KsvdTrace* trace = nullptr);
+TrainedDictionary train_ksvd(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
+                             KsvdTrace* trace = nullptr);
 
 // Orthogonal matching pursuit of `hrdf` (m values) in `dictionary` (m x atoms, row-major,
-// unit-norm atoms): at most t atoms, each step taking the atom most correlated with the
+// atoms of one common norm): at most t atoms, each step taking the atom most correlated with the
 // residual and refitting all chosen coefficients by least squares (Cholesky, updated per step
 // as in Batch-OMP). Stops early when the residual energy drops below 1e-12 of ||hrdf||^2,
 // when no atom correlates with the residual, or when every remaining atom lies in the span of
