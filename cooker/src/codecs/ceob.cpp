@@ -339,23 +339,41 @@ std::size_t best_fit(const std::vector<ExemplarFit>& fits) {
 // bytes for 0.5 dB.
 constexpr double kInterchangeable = 1.0 / (1024.0 * 1024.0);
 
-// Quality of a whole dictionary on the whole cluster: the coefficients and the squared error
-// that encoding every HRDF would give.
-struct ClusterScore {
-  std::size_t coefficients = 0;
-  double error = 0.0;
+// How every HRDF of a cluster fits every exemplar of a dictionary: (count, error) per pair,
+// the one pass over the cluster that both the start-or-trained choice and the ordering by use
+// read.
+struct ClusterFits {
+  std::size_t k = 0;
+  std::vector<std::size_t> count; // [i * k + a]
+  std::vector<double> error;      // [i * k + a]
+  std::vector<double> slack;      // [i]: what an exemplar may lose on HRDF i and still serve it
+  std::vector<std::size_t> best;  // [i]: best_fit
+  std::size_t coefficients = 0;   // summed over the best fits: what encoding would give
+  double total_error = 0.0;
 };
 
-ClusterScore score_dictionary(std::span<const float> dictionary, const HrdfSet& cluster, const CodecParams& p) {
-  ClusterScore score;
-  for (std::size_t i = 0; i < cluster.count(); ++i) {
+ClusterFits fit_cluster(std::span<const float> dictionary, const HrdfSet& cluster, const CodecParams& p) {
+  const std::size_t nc = cluster.count();
+  ClusterFits out;
+  out.k = p.k;
+  out.count.resize(nc * p.k);
+  out.error.resize(nc * p.k);
+  out.slack.resize(nc);
+  out.best.resize(nc);
+  for (std::size_t i = 0; i < nc; ++i) {
     const HrdfTarget target = target_of(cluster.hrdf(i), p, cluster.m1, cluster.m2);
     const std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, cluster.m1, cluster.m2);
-    const ExemplarFit& best = fits[best_fit(fits)];
-    score.coefficients += best.count;
-    score.error += best.error;
+    const std::size_t b = best_fit(fits);
+    for (std::size_t a = 0; a < p.k; ++a) {
+      out.count[i * p.k + a] = fits[a].count;
+      out.error[i * p.k + a] = fits[a].error;
+    }
+    out.best[i] = b;
+    out.slack[i] = std::max(target.budget, fits[b].error + kInterchangeable * target.total);
+    out.coefficients += fits[b].count;
+    out.total_error += fits[b].error;
   }
-  return score;
+  return out;
 }
 
 // Reorders the exemplars of `dictionary` so that the first `useful` of them serve every HRDF of
@@ -363,16 +381,12 @@ ClusterScore score_dictionary(std::span<const float> dictionary, const HrdfSet& 
 // coefficients as its best one and an error within its error budget or interchangeable with
 // the best (kInterchangeable). Greedy set cover: repeatedly take the exemplar serving the most
 // HRDFs not served yet. A cluster of one distinct HRDF (an emitter) needs one exemplar.
-TrainedDictionary order_by_use(std::vector<float> dictionary, const HrdfSet& cluster, const CodecParams& p) {
-  const std::size_t nc = cluster.count(), k = p.k;
-  std::vector<std::vector<char>> serves(k, std::vector<char>(nc, 0));
-  for (std::size_t i = 0; i < nc; ++i) {
-    const HrdfTarget target = target_of(cluster.hrdf(i), p, cluster.m1, cluster.m2);
-    const std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, cluster.m1, cluster.m2);
-    const ExemplarFit& best = fits[best_fit(fits)];
-    const double good_enough = std::max(target.budget, best.error + kInterchangeable * target.total);
-    for (std::size_t a = 0; a < k; ++a) serves[a][i] = fits[a].count <= best.count && fits[a].error <= good_enough;
-  }
+TrainedDictionary order_by_use(const std::vector<float>& dictionary, const ClusterFits& fits, int m1, int m2) {
+  const std::size_t k = fits.k, nc = fits.best.size();
+  const auto serves = [&](std::size_t a, std::size_t i) {
+    const std::size_t best = i * k + fits.best[i];
+    return fits.count[i * k + a] <= fits.count[best] && fits.error[i * k + a] <= fits.slack[i];
+  };
   std::vector<std::size_t> order;
   std::vector<char> taken(k, 0), served(nc, 0);
   std::size_t remaining = nc;
@@ -381,7 +395,7 @@ TrainedDictionary order_by_use(std::vector<float> dictionary, const HrdfSet& clu
     for (std::size_t a = 0; a < k; ++a) {
       if (taken[a]) continue;
       std::size_t gain = 0;
-      for (std::size_t i = 0; i < nc; ++i) gain += !served[i] && serves[a][i];
+      for (std::size_t i = 0; i < nc; ++i) gain += !served[i] && serves(a, i);
       if (gain > most) {
         most = gain;
         pick = a;
@@ -391,7 +405,7 @@ TrainedDictionary order_by_use(std::vector<float> dictionary, const HrdfSet& clu
     taken[pick] = 1;
     order.push_back(pick);
     for (std::size_t i = 0; i < nc; ++i)
-      if (!served[i] && serves[pick][i]) {
+      if (!served[i] && serves(pick, i)) {
         served[i] = 1;
         --remaining;
       }
@@ -400,7 +414,7 @@ TrainedDictionary order_by_use(std::vector<float> dictionary, const HrdfSet& clu
   out.useful = static_cast<std::uint32_t>(std::max<std::size_t>(order.size(), 1));
   for (std::size_t a = 0; a < k; ++a)
     if (!taken[a]) order.push_back(a);
-  const std::size_t pair = pair_size(cluster.m1, cluster.m2);
+  const std::size_t pair = pair_size(m1, m2);
   out.values.resize(dictionary.size());
   for (std::size_t slot = 0; slot < k; ++slot)
     std::copy_n(dictionary.begin() + static_cast<std::ptrdiff_t>(order[slot] * pair), pair,
@@ -576,7 +590,8 @@ TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::
   out = {};
   out.training_size = count;
   const std::vector<float> start = pack_dictionary(tr.ex);
-  if (!(mean_energy > 0.0)) return order_by_use(start, cluster, p); // all-black cluster: any basis is exact
+  if (!(mean_energy > 0.0)) // all-black cluster: any basis is exact
+    return order_by_use(start, fit_cluster(start, cluster, p), m1, m2);
 
   const auto note = [&](int level) {
     if (!record) return;
@@ -617,15 +632,15 @@ TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::
   // cluster of two distinct 16 x 8 HRDFs and k = 2 the start is exact to fp16, while the
   // trained pairs left 2.4e-4 of the energy). Keep whichever encodes the whole cluster
   // better, so that training never loses to its own start.
-  std::vector<float> trained = pack_dictionary(tr.ex);
-  const ClusterScore trained_score = score_dictionary(trained, cluster, p);
-  const ClusterScore start_score = score_dictionary(start, cluster, p);
+  const std::vector<float> trained = pack_dictionary(tr.ex);
+  ClusterFits trained_fits = fit_cluster(trained, cluster, p);
+  ClusterFits start_fits = fit_cluster(start, cluster, p);
   const bool by_sparsity = p.epsilon > 0.0; // with a threshold, fewer coefficients is the goal
-  const bool start_wins = by_sparsity ? std::pair(start_score.coefficients, start_score.error) <
-                                            std::pair(trained_score.coefficients, trained_score.error)
-                                      : start_score.error < trained_score.error;
+  const bool start_wins = by_sparsity ? std::pair(start_fits.coefficients, start_fits.total_error) <
+                                            std::pair(trained_fits.coefficients, trained_fits.total_error)
+                                      : start_fits.total_error < trained_fits.total_error;
   out.kept_start = start_wins;
-  return order_by_use(start_wins ? start : std::move(trained), cluster, p);
+  return start_wins ? order_by_use(start, start_fits, m1, m2) : order_by_use(trained, trained_fits, m1, m2);
 }
 
 const Codec& ceob_codec() {
