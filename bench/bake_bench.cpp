@@ -33,10 +33,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "slf/cook/fig4_scene.h"
-#include "slf/cook/gltf_import.h"
-#include "slf/cook/random.h"
-#include "slf/cook/slf_bake.h"
+#include "slf/cook/eval/fig4_scene.h"
+#include "slf/cook/import/gltf_import.h"
+#include "slf/cook/common/random.h"
+#include "slf/cook/bake/slf_bake.h"
 
 namespace {
 
@@ -98,7 +98,7 @@ Scene fig4_scene(double alpha, int rings, int segments) {
     const double peak = std::max(l.radiance.x, std::max(l.radiance.y, l.radiance.z));
     PunctualLight pl;
     pl.name = "fig4 light " + std::to_string(i);
-    pl.type = LightType::Point;
+    pl.type = LightType::point;
     pl.position = glm::vec3(l.centre);
     pl.radius = static_cast<float>(l.radius);
     pl.color = glm::vec3(l.radiance / peak);
@@ -329,7 +329,7 @@ void bench_scene(const std::string& name, const Rig& rig, const Options& o) {
   fmt::print("\n== {}: {} triangles, {} sphere/punctual lights, {} area lights, environment {}; {} points, "
              "32x16 cells, {}x{} strata per cell, {} threads\n",
              name, tris, rig.scene.lights.size(), rig.scene.area_lights.size(),
-             rig.scene.environment.kind == Environment::Kind::None ? "none" : "yes", pts.points.size(), o.strata,
+             rig.scene.environment.kind == Environment::Kind::none ? "none" : "yes", pts.points.size(), o.strata,
              o.strata, o.threads);
 
   BakeParams base;

@@ -12,14 +12,14 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "slf/cook/codec_registry.h"
-#include "slf/cook/encode_plane.h"
-#include "slf/cook/evaluation.h"
-#include "slf/cook/kmeans.h"
-#include "slf/cook/metrics.h"
-#include "slf/cook/random.h"
-#include "slf/cook/synthetic_fig4.h"
-#include "slf/decode.h"
+#include "slf/cook/encode/codec_registry.h"
+#include "slf/cook/encode/encode_plane.h"
+#include "slf/cook/eval/evaluation.h"
+#include "slf/cook/cluster/kmeans.h"
+#include "slf/cook/measure/metrics.h"
+#include "slf/cook/common/random.h"
+#include "slf/cook/eval/synthetic_fig4.h"
+#include "slf/decode/decode.h"
 
 namespace {
 

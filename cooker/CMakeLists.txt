@@ -1,44 +1,25 @@
 # slf_cooker: everything between a scene and an encoded asset. Links the runtime for the
-# shared types and reference decoders; never the other way round.
-add_library(slf_cooker
-  src/codec.cpp
-  src/codec_registry.cpp
-  src/kmeans.cpp
-  src/encode_plane.cpp
-  src/encode_slf.cpp
-  src/lod_metrics.cpp
-  src/metrics.cpp
-  src/synthetic_fig4.cpp
-  src/npy_io.cpp
-  src/evaluation.cpp
-  src/codecs/ceob.cpp
-  src/codecs/cpca.cpp
-  src/codecs/sh.cpp
-  src/codecs/ksvd.cpp
-)
+# shared types and reference decoders; never the other way round. One folder per stage of the
+# data flow (docs/architecture.md), include/slf/cook/<stage>/ mirroring src/<stage>/:
+#   import   glTF -> Scene                      place    Scene -> sample points per object
+#   trace    the Embree path tracer, BSDFs, lights and the shared microfacet math
+#   bake     sample points -> RawSlf (the SLF bake) and its cache
+#   cluster  K-Means++ / k-medians under L1     encode   the codecs and per-plane/object encoding
+#   measure  quality metrics and LOD levels     write    the .slf writer and atomic files
+#   cook     the whole pipeline (cook_scene), its config, report and cooked glTF
+#   render   path-traced reference views        eval     the research harness: the synthetic
+#   common   the portable RNG                            Figure 4 sphere, .npy input, the sweep
+add_library(slf_cooker)
 add_library(slf::cooker ALIAS slf_cooker)
 target_include_directories(slf_cooker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slf_cooker PUBLIC slf::runtime Eigen3::Eigen PRIVATE TBB::tbb fmt::fmt)
 slf_target_defaults(slf_cooker)
-# Eigen's headers trip -Wconversion/-Wshadow; they are a dependency, not our code.
+# Eigen's headers trip -Wconversion/-Wshadow; they are a dependency, not our code. Folders
+# whose files use no Eigen turn them back on for those files.
 target_compile_options(slf_cooker PRIVATE -Wno-conversion -Wno-shadow)
 
-add_subdirectory(src/import)
-add_subdirectory(src/bake)
-add_subdirectory(src/place)
-add_subdirectory(src/slfbake)
-add_subdirectory(src/render)
-add_subdirectory(src/cook)
-add_subdirectory(src/format)
+foreach(stage import place trace bake cluster encode measure write cook render eval)
+  add_subdirectory(src/${stage})
+endforeach()
 
-add_executable(slf-eval tools/slf_eval.cpp)
-target_link_libraries(slf-eval PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
-slf_target_defaults(slf-eval)
-
-add_executable(slf-cook tools/slf_cook.cpp)
-target_link_libraries(slf-cook PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
-slf_target_defaults(slf-cook)
-
-add_executable(slf-render tools/slf_render.cpp)
-target_link_libraries(slf-render PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
-slf_target_defaults(slf-render)
+add_subdirectory(tools)

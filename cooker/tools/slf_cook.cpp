@@ -16,10 +16,10 @@
 #include <fmt/format.h>
 
 #include "progress_bar.h"
-#include "slf/cook/codec_registry.h"
-#include "slf/cook/cook.h"
-#include "slf/cook/cook_config.h"
-#include "slf/cook/staged_file.h"
+#include "slf/cook/encode/codec_registry.h"
+#include "slf/cook/cook/cook.h"
+#include "slf/cook/cook/cook_config.h"
+#include "slf/cook/write/staged_file.h"
 
 namespace {
 

@@ -17,11 +17,11 @@
 #include <fmt/format.h>
 
 #include "progress_bar.h"
-#include "slf/cook/codec_registry.h"
-#include "slf/cook/encode_slf.h"
-#include "slf/cook/evaluation.h"
-#include "slf/cook/npy_io.h"
-#include "slf/cook/synthetic_fig4.h"
+#include "slf/cook/encode/codec_registry.h"
+#include "slf/cook/encode/encode_object.h"
+#include "slf/cook/eval/evaluation.h"
+#include "slf/cook/eval/npy_io.h"
+#include "slf/cook/eval/synthetic_fig4.h"
 
 namespace {
 
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
         for (bool subsample : {false, true}) {
           for (Method m : config.methods) {
             if (g_cancel) return fail(130, "cancelled");
-            SlfEncodeParams p;
+            ObjectEncodeParams p;
             p.method = m;
             p.clusters = config.clusters;
             p.options = {.seed = config.seed, .threads = config.threads, .round_to_fp16 = config.fp16};
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
               p.planes[plane].codec = sweep_params(m, t[plane], config, d.slf.peak);
               p.planes[plane].subsample_2x = subsample && plane > 0;
             }
-            fmt::print("\n{}", format_object_report(d.name + (subsample ? ", chroma 2x" : ""), m, encode_slf(d.slf, p),
+            fmt::print("\n{}", format_object_report(d.name + (subsample ? ", chroma 2x" : ""), m, encode_object(d.slf, p),
                                                     raw_bytes_fp16(d.slf)));
           }
         }

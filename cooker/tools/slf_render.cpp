@@ -14,11 +14,11 @@
 #include <fmt/format.h>
 
 #include "progress_bar.h"
-#include "slf/cook/bake/embree_scene.h"
-#include "slf/cook/bake/lights.h"
-#include "slf/cook/bake/path_tracer.h"
-#include "slf/cook/gltf_import.h"
-#include "slf/cook/render.h"
+#include "slf/cook/trace/embree_scene.h"
+#include "slf/cook/trace/lights.h"
+#include "slf/cook/trace/path_tracer.h"
+#include "slf/cook/import/gltf_import.h"
+#include "slf/cook/render/render.h"
 
 namespace {
 

@@ -16,8 +16,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "slf/raw_slf.h"
-#include "slf/slf_reader.h"
+#include "slf/core/raw_slf.h"
+#include "slf/format/slf_reader.h"
 
 namespace {
 

@@ -8,10 +8,10 @@
 
 #include <glm/geometric.hpp>
 
-#include "slf/concentric_map.h"
-#include "slf/cook/codec.h"
-#include "slf/cook/random.h"
-#include "slf/hrdf_plane.h"
+#include "slf/math/concentric_map.h"
+#include "slf/cook/encode/codec.h"
+#include "slf/cook/common/random.h"
+#include "slf/core/hrdf_plane.h"
 
 namespace slf::cook::testing {
 

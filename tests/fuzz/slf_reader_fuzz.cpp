@@ -9,8 +9,8 @@
 #include <span>
 #include <vector>
 
-#include "slf/decode.h"
-#include "slf/slf_reader.h"
+#include "slf/decode/decode.h"
+#include "slf/format/slf_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(data), size);

@@ -1,16 +1,12 @@
-# The path-traced bake (docs/bake.md): BSDFs, the Embree scene, lights and the path tracer.
-# Embree 3 from Debian (libembree-dev); its CMake package names the target `embree`.
-find_package(embree 3 REQUIRED)
-
+# The SLF bake (docs/bake.md, "The SLF bake"): HRDFs of sample points into a RawSlf, and the
+# RawSlf cache. xxHash is the imported target runtime/CMakeLists.txt creates (GLOBAL).
 set(SLF_BAKE_SOURCES
-  ${CMAKE_CURRENT_SOURCE_DIR}/bsdf.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/embree_scene.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/lights.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/path_tracer.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/slf_bake.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/point_estimators.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/raw_slf_cache.cpp
 )
 target_sources(slf_cooker PRIVATE ${SLF_BAKE_SOURCES})
-target_link_libraries(slf_cooker PRIVATE embree)
-# slf_cooker turns -Wshadow and -Wconversion off for Eigen's sake; these files use no Eigen, so
-# they keep the project's full warning set.
+target_link_libraries(slf_cooker PRIVATE PkgConfig::slf_xxhash)
+# No Eigen here: the project's full warning set.
 set_source_files_properties(${SLF_BAKE_SOURCES} TARGET_DIRECTORY slf_cooker
   PROPERTIES COMPILE_OPTIONS "-Wshadow;-Wconversion")

@@ -1,4 +1,4 @@
-#include "slf/cook/cook.h"
+#include "slf/cook/cook/cook.h"
 
 #include <chrono>
 #include <cmath>
@@ -9,12 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "encoding_cache.h"
-#include "slf/cook/bake/embree_scene.h"
-#include "slf/cook/bake/lights.h"
-#include "slf/cook/codec_registry.h"
-#include "slf/cook/cooked_gltf.h"
-#include "slf/cook/raw_slf_cache.h"
-#include "slf/cook/slf_writer.h"
+#include "slf/cook/trace/embree_scene.h"
+#include "slf/cook/trace/lights.h"
+#include "slf/cook/encode/codec_registry.h"
+#include "slf/cook/cook/cooked_gltf.h"
+#include "slf/cook/bake/raw_slf_cache.h"
+#include "slf/cook/write/slf_writer.h"
 
 namespace slf::cook {
 namespace {
@@ -67,8 +67,8 @@ ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
   return o;
 }
 
-SlfEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o, Method method, std::size_t n) {
-  SlfEncodeParams p;
+ObjectEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o, Method method, std::size_t n) {
+  ObjectEncodeParams p;
   p.method = method;
   // A RawSlf with fewer HRDFs than tau cannot be clustered into tau groups: such small objects
   // get as many clusters as they have HRDFs (the cook warns).
@@ -111,7 +111,7 @@ struct ObjectWork {
   RawSlfCacheKey raw_key{};
   RawSlf raw;
   bool baked = false; // raw is valid
-  SlfClusters clusters;
+  ObjectClusters clusters;
 };
 
 } // namespace
@@ -173,7 +173,7 @@ public:
 private:
   struct Job { // one object encoded with one method
     std::size_t object, method;
-    SlfEncodeParams params;
+    ObjectEncodeParams params;
     RawSlfCacheKey key{};
     std::optional<SlfObject> cached;
   };
@@ -332,7 +332,7 @@ private:
       // Clusters depend on tau, subsampling and seed only: any job of this object gives them.
       const auto job = std::find_if(jobs_.begin(), jobs_.end(), [&](const Job& j) { return j.object == o; });
       try {
-        w.clusters = cluster_slf(w.raw, job->params, [&](int) { step("cluster", w.samples.name, done, total); });
+        w.clusters = cluster_object(w.raw, job->params, [&](int) { step("cluster", w.samples.name, done, total); });
       } catch (const std::invalid_argument& e) {
         object_error(w, e);
       }
@@ -372,10 +372,10 @@ private:
         object.bake = bake_info_of(w);
         enc.cache_hit = true;
       } else {
-        EncodedSlf encoded;
+        EncodedObject encoded;
         try {
           // Per plane, a chance to cancel: a large object's encoding takes a while.
-          encoded = encode_slf(w.raw, j.params, w.clusters, [&](int) { step("encode", item, i, jobs_.size()); });
+          encoded = encode_object(w.raw, j.params, w.clusters, [&](int) { step("encode", item, i, jobs_.size()); });
         } catch (const std::invalid_argument& e) {
           object_error(w, e);
         } catch (const std::logic_error& e) {

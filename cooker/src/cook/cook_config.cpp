@@ -1,4 +1,4 @@
-#include "slf/cook/cook_config.h"
+#include "slf/cook/cook/cook_config.h"
 
 #include <charconv>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "slf/cook/codec_registry.h"
+#include "slf/cook/encode/codec_registry.h"
 
 namespace slf::cook {
 namespace {

@@ -1,4 +1,4 @@
-#include "slf/cook/cooked_gltf.h"
+#include "slf/cook/cook/cooked_gltf.h"
 
 #include <algorithm>
 #include <fstream>

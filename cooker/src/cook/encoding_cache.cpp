@@ -6,9 +6,9 @@
 #include <fmt/format.h>
 #include <xxhash.h>
 
-#include "slf/cook/slf_writer.h"
-#include "slf/slf_format.h"
-#include "slf/slf_reader.h"
+#include "slf/cook/write/slf_writer.h"
+#include "slf/format/slf_format.h"
+#include "slf/format/slf_reader.h"
 
 namespace slf::cook::detail {
 namespace {
@@ -24,7 +24,7 @@ struct KeyBytes {
 
 } // namespace
 
-RawSlfCacheKey encoding_cache_key(const RawSlfCacheKey& raw, const SlfEncodeParams& params) {
+RawSlfCacheKey encoding_cache_key(const RawSlfCacheKey& raw, const ObjectEncodeParams& params) {
   KeyBytes k;
   k.u64(kEncodingCacheVersion);
   k.u64(format::kMajorVersion);

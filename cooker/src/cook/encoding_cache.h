@@ -13,16 +13,16 @@
 #include <filesystem>
 #include <optional>
 
-#include "slf/cook/encode_slf.h"
-#include "slf/cook/raw_slf_cache.h"
-#include "slf/slf_asset.h"
+#include "slf/cook/encode/encode_object.h"
+#include "slf/cook/bake/raw_slf_cache.h"
+#include "slf/format/slf_asset.h"
 
 namespace slf::cook::detail {
 
 // Bump when a codec, the clustering or the cached layout changes what an encoding holds.
 inline constexpr std::uint32_t kEncodingCacheVersion = 3; // 2: CEOB starts from singular bases; 3: storage scale, atoms by use (issue 8)
 
-RawSlfCacheKey encoding_cache_key(const RawSlfCacheKey& raw, const SlfEncodeParams& params);
+RawSlfCacheKey encoding_cache_key(const RawSlfCacheKey& raw, const ObjectEncodeParams& params);
 std::filesystem::path encoding_cache_path(const std::filesystem::path& dir, const RawSlfCacheKey& key);
 // The cached object, when present, valid and named `name`.
 std::optional<SlfObject> load_encoding(const std::filesystem::path& dir, const RawSlfCacheKey& key, const std::string& name);

@@ -121,7 +121,7 @@ void prescan(const json& doc, const fs::path& folder, const ImportOptions& optio
       throw std::runtime_error(fmt::format("extensionsRequired lists '{}', which the importer does not support", ext));
   for (const std::string& ext : string_list("extensionsUsed"))
     if (!extension_supported(ext))
-      warnings.push_back({ImportWarningCode::UnsupportedExtension,
+      warnings.push_back({ImportWarningCode::unsupported_extension,
                           fmt::format("extension '{}' is used but not supported: ignored", ext)});
 
   // tinygltf asks for JoinPath(base_dir, urldecode(uri)); base_dir is folder.string().

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "slf/cook/gltf_import.h"
+#include "slf/cook/import/gltf_import.h"
 #include "safe_files.h"
 #include "tinygltf_config.h"
 

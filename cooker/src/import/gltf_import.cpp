@@ -6,7 +6,7 @@
 // world = parent * local; 3.7 meshes; 3.9 materials; 3.10 cameras); the extension
 // specifications KHR_lights_punctual, KHR_materials_emissive_strength, KHR_materials_ior,
 // KHR_materials_specular, KHR_draco_mesh_compression, KHR_mesh_quantization.
-#include "slf/cook/gltf_import.h"
+#include "slf/cook/import/gltf_import.h"
 
 #include <algorithm>
 #include <cctype>
@@ -28,7 +28,7 @@
 #include "image_decode.h"
 #include "mesh_build.h"
 #include "safe_files.h"
-#include "slf/cook/metal_ior.h"
+#include "slf/cook/import/metal_ior.h"
 
 namespace slf::cook {
 namespace {
@@ -137,9 +137,9 @@ private:
 
   static Wrap wrap_of(int mode) {
     switch (mode) {
-    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::ClampToEdge;
-    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::MirroredRepeat;
-    case TINYGLTF_TEXTURE_WRAP_REPEAT: return Wrap::Repeat;
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::clamp_to_edge;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::mirrored_repeat;
+    case TINYGLTF_TEXTURE_WRAP_REPEAT: return Wrap::repeat;
     default: fail(fmt::format("sampler wrap mode {} is not a glTF wrap mode", mode));
     }
   }
@@ -154,7 +154,7 @@ private:
       if (tex.source < 0 || static_cast<std::size_t>(tex.source) >= model_.images.size())
         fail(fmt::format("texture {}: source {} is not an image ({} images)", index, tex.source, model_.images.size()));
       if (texcoord < 0 || texcoord > 1) {
-        scene_.warnings.push_back({ImportWarningCode::UnusedFeature,
+        scene_.warnings.push_back({ImportWarningCode::unused_feature,
                                    fmt::format("{}: texture {} uses TEXCOORD_{}; only sets 0 and 1 are imported, so it is ignored",
                                                slot, index, texcoord)});
         return TextureRef{};
@@ -205,9 +205,9 @@ private:
     out.emissive_factor = vec3_of(m.emissiveFactor, glm::vec3(0.0f), 0.0, 1.0, "emissiveFactor");
     out.emissive_texture = texture(m.emissiveTexture.index, m.emissiveTexture.texCoord, true, "emissiveTexture");
     out.double_sided = m.doubleSided;
-    if (m.alphaMode == "OPAQUE") out.alpha_mode = AlphaMode::Opaque;
-    else if (m.alphaMode == "MASK") out.alpha_mode = AlphaMode::Mask;
-    else if (m.alphaMode == "BLEND") out.alpha_mode = AlphaMode::Blend;
+    if (m.alphaMode == "OPAQUE") out.alpha_mode = AlphaMode::opaque;
+    else if (m.alphaMode == "MASK") out.alpha_mode = AlphaMode::mask;
+    else if (m.alphaMode == "BLEND") out.alpha_mode = AlphaMode::blend;
     else fail(fmt::format("alphaMode '{}' is not OPAQUE, MASK or BLEND", m.alphaMode));
     out.alpha_cutoff = in_range(m.alphaCutoff, 0.0, 1e30, "alphaCutoff");
 
@@ -305,7 +305,7 @@ private:
     const tinygltf::Primitive& p = model_.meshes[mi].primitives[pi];
     if (p.mode >= 0 && p.mode <= 3) {
       static constexpr const char* kModes[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
-      scene_.warnings.push_back({ImportWarningCode::SkippedNonTriangles,
+      scene_.warnings.push_back({ImportWarningCode::skipped_non_triangles,
                                  fmt::format("{}: mode {} ({}) is not triangles: skipped", primitive_name(mi, pi), p.mode,
                                              kModes[p.mode])});
       ++scene_.stats.skipped_primitives;
@@ -314,7 +314,7 @@ private:
     if (p.mode < 4 || p.mode > 6) fail(fmt::format("mode {} is not a glTF primitive mode", p.mode));
     if (!p.targets.empty() && !warned_morph_) {
       warned_morph_ = true;
-      scene_.warnings.push_back({ImportWarningCode::UnusedFeature,
+      scene_.warnings.push_back({ImportWarningCode::unused_feature,
                                  fmt::format("{}: morph targets are ignored (the base mesh is imported)", primitive_name(mi, pi))});
     }
 
@@ -402,7 +402,7 @@ private:
     std::size_t leftover = 0;
     local.triangles = import::triangulate(p.mode, indices, leftover);
     if (leftover != 0)
-      scene_.warnings.push_back({ImportWarningCode::IncompleteTriangles,
+      scene_.warnings.push_back({ImportWarningCode::incomplete_triangles,
                                  fmt::format("{}: {} trailing indices form no whole triangle: ignored", primitive_name(mi, pi), leftover)});
 
     // Tangents follow the normal map's UV set (MikkTSpace is defined per UV set).
@@ -448,7 +448,7 @@ private:
         s = static_cast<std::size_t>(model_.defaultScene);
       }
       if (model_.scenes.size() > 1)
-        scene_.warnings.push_back({ImportWarningCode::UnusedFeature,
+        scene_.warnings.push_back({ImportWarningCode::unused_feature,
                                    fmt::format("the file has {} scenes; only scene {} is imported", model_.scenes.size(), s)});
       roots = model_.scenes[s].nodes;
     } else {
@@ -489,7 +489,7 @@ private:
     const tinygltf::Node& node = model_.nodes[ni];
     if (node.skin >= 0 && !warned_skin_) {
       warned_skin_ = true;
-      scene_.warnings.push_back({ImportWarningCode::UnusedFeature, "skins are ignored (meshes are imported in their bind pose)"});
+      scene_.warnings.push_back({ImportWarningCode::unused_feature, "skins are ignored (meshes are imported in their bind pose)"});
     }
     if (node.mesh >= 0) place_mesh(ni, world);
     in_context(where, [&] {
@@ -530,7 +530,7 @@ private:
       import::build_primitive(*local, world, options_.missing_normals, prim, report);
       note(prim, report);
       if (prim.indices.empty()) {
-        scene_.warnings.push_back({ImportWarningCode::EmptyPrimitive, fmt::format("{}: no triangles: skipped", prim.name)});
+        scene_.warnings.push_back({ImportWarningCode::empty_primitive, fmt::format("{}: no triangles: skipped", prim.name)});
         ++scene_.stats.skipped_primitives;
         continue;
       }
@@ -550,15 +550,15 @@ private:
     scene_.stats.generated_normals += r.generated_normals ? 1 : 0;
     scene_.stats.generated_tangents += r.generated_tangents ? 1 : 0;
     if (r.dropped_triangles != 0)
-      scene_.warnings.push_back({ImportWarningCode::DroppedNonFinite,
+      scene_.warnings.push_back({ImportWarningCode::dropped_non_finite,
                                  fmt::format("{}: {} vertices have NaN or Inf positions; {} triangles using them dropped", prim.name,
                                              r.nonfinite_vertices, r.dropped_triangles)});
     if (r.repaired != 0)
-      scene_.warnings.push_back({ImportWarningCode::RepairedAttributes,
+      scene_.warnings.push_back({ImportWarningCode::repaired_attributes,
                                  fmt::format("{}: {} non-finite or zero normals, tangents, UVs or colours replaced", prim.name,
                                              r.repaired)});
     if (r.ignored_tangents)
-      scene_.warnings.push_back({ImportWarningCode::IgnoredTangents,
+      scene_.warnings.push_back({ImportWarningCode::ignored_tangents,
                                  fmt::format("{}: TANGENT ignored because NORMAL is missing (glTF 2.0, 3.7.2.1); tangents regenerated",
                                              prim.name)});
   }
@@ -609,14 +609,14 @@ private:
     PunctualLight out;
     out.name = l.name.empty() ? fmt::format("light {}", li) : l.name;
     in_context(named("light", static_cast<std::size_t>(li), l.name), [&] {
-      if (l.type == "point") out.type = LightType::Point;
-      else if (l.type == "spot") out.type = LightType::Spot;
-      else if (l.type == "directional") out.type = LightType::Directional;
+      if (l.type == "point") out.type = LightType::point;
+      else if (l.type == "spot") out.type = LightType::spot;
+      else if (l.type == "directional") out.type = LightType::directional;
       else fail(fmt::format("type '{}' is not point, spot or directional", l.type));
       out.color = vec3_of(l.color, glm::vec3(1.0f), 0.0, 1e30, "color");
       out.intensity = in_range(l.intensity, 0.0, 1e30, "intensity");
       out.range = in_range(l.range, 0.0, 1e30, "range");
-      if (out.type == LightType::Spot) {
+      if (out.type == LightType::spot) {
         out.outer_cone_angle = in_range(l.spot.outerConeAngle, 0.0, std::numbers::pi / 2, "outerConeAngle");
         out.inner_cone_angle = in_range(l.spot.innerConeAngle, 0.0, out.outer_cone_angle, "innerConeAngle");
         if (!(out.inner_cone_angle < out.outer_cone_angle) && out.outer_cone_angle > 0.0f)
@@ -624,7 +624,7 @@ private:
       }
       if (l.extras.IsObject() && l.extras.Has("radius")) {
         const double r = finite_number(l.extras.Get("radius"), "extras.radius");
-        if (out.type != LightType::Point) fail("extras.radius is only supported on point lights");
+        if (out.type != LightType::point) fail("extras.radius is only supported on point lights");
         out.radius = in_range(r, 0.0, 1e30, "extras.radius");
       }
       out.position = glm::vec3(world[3]);
@@ -662,7 +662,7 @@ private:
       const auto& o = *options_.environment;
       if (o.color && !o.hdr_path.empty()) fail("environment: give a colour or an .hdr path, not both");
       if (o.color) {
-        env.kind = Environment::Kind::Constant;
+        env.kind = Environment::Kind::constant;
         env.color = glm::vec3(in_range(o.color->x, 0.0, 1e30, "environment colour"),
                               in_range(o.color->y, 0.0, 1e30, "environment colour"),
                               in_range(o.color->z, 0.0, 1e30, "environment colour"));
@@ -671,7 +671,7 @@ private:
           const std::vector<unsigned char> bytes = budget_.read(o.hdr_path);
           const import::ImageLimits limits{options_.max_image_width, options_.max_image_height, options_.max_image_pixels};
           import::decode_hdr(bytes, limits, env.width, env.height, env.rgb);
-          env.kind = Environment::Kind::LatLong;
+          env.kind = Environment::Kind::lat_long;
           env.hdr_path = o.hdr_path;
           env.color = glm::vec3(in_range(o.hdr_scale.x, 0.0, 1e30, "hdr scale"), in_range(o.hdr_scale.y, 0.0, 1e30, "hdr scale"),
                                 in_range(o.hdr_scale.z, 0.0, 1e30, "hdr scale"));
@@ -680,10 +680,10 @@ private:
         fail("environment: neither a colour nor an .hdr path");
       }
     } else if (!scene_.has_light()) {
-      env.kind = Environment::Kind::Constant;
+      env.kind = Environment::Kind::constant;
       env.color = glm::vec3(kDefaultSkyRadiance);
       env.is_default_sky = true;
-      scene_.warnings.push_back({ImportWarningCode::DefaultSky,
+      scene_.warnings.push_back({ImportWarningCode::default_sky,
                                  "the scene has no light (no KHR_lights_punctual light, no emissive material, no environment): "
                                  "lit by the default uniform white sky (radiance 1)"});
     }

@@ -7,7 +7,7 @@
 #include <span>
 #include <string>
 
-#include "slf/cook/scene.h"
+#include "slf/cook/import/scene.h"
 
 namespace slf::cook::import {
 

@@ -16,7 +16,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
-#include "slf/tangent_frame.h"
+#include "slf/math/tangent_frame.h"
 
 namespace slf::cook::import {
 namespace {
@@ -176,7 +176,7 @@ void build_primitive(const LocalPrimitive& local, const glm::dmat4& world, Missi
 
   // Normals.
   const bool file_normals = !local.normals.empty();
-  if (!file_normals && missing == MissingNormals::Flat) {
+  if (!file_normals && missing == MissingNormals::flat) {
     // Every triangle gets its own corners, so each vertex has exactly one face.
     const std::vector<std::uint32_t> order = out.indices;
     gather(out.positions, order);

@@ -13,8 +13,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
-#include "slf/cook/gltf_import.h"
-#include "slf/cook/scene.h"
+#include "slf/cook/import/gltf_import.h"
+#include "slf/cook/import/scene.h"
 
 namespace slf::cook::import {
 

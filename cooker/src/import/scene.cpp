@@ -3,7 +3,7 @@
 // based on: IEC 61966-2-1 (the sRGB transfer function); the glTF 2.0 specification, 3.8.4
 // (samplers: wrap modes REPEAT, CLAMP_TO_EDGE, MIRRORED_REPEAT; texel centres at half
 // integers).
-#include "slf/cook/scene.h"
+#include "slf/cook/import/scene.h"
 
 #include <algorithm>
 #include <array>
@@ -27,14 +27,14 @@ const std::array<float, 256>& srgb_table() {
 
 int wrap(int i, int n, Wrap mode) {
   switch (mode) {
-  case Wrap::ClampToEdge: return i < 0 ? 0 : (i >= n ? n - 1 : i);
-  case Wrap::MirroredRepeat: {
+  case Wrap::clamp_to_edge: return i < 0 ? 0 : (i >= n ? n - 1 : i);
+  case Wrap::mirrored_repeat: {
     const int period = 2 * n;
     int m = i % period;
     if (m < 0) m += period;
     return m < n ? m : period - 1 - m;
   }
-  case Wrap::Repeat:
+  case Wrap::repeat:
   default: {
     int m = i % n;
     return m < 0 ? m + n : m;
@@ -67,7 +67,7 @@ glm::vec4 sample(const std::vector<Image>& images, const TextureRef& ref, glm::v
   // reduced in double first (clamped, or modulo 2n, a period of both repeat modes) so that the
   // conversion to int cannot overflow.
   const auto texel = [](double f, int offset, int n, Wrap mode) {
-    const double g = mode == Wrap::ClampToEdge ? std::clamp(f, -1.0, static_cast<double>(n)) : std::fmod(f, 2.0 * n);
+    const double g = mode == Wrap::clamp_to_edge ? std::clamp(f, -1.0, static_cast<double>(n)) : std::fmod(f, 2.0 * n);
     return wrap(static_cast<int>(g) + offset, n, mode);
   };
   if (ref.nearest) {
@@ -89,7 +89,7 @@ bool Material::emissive() const {
 }
 
 bool Scene::has_light() const {
-  return !lights.empty() || !area_lights.empty() || environment.kind != Environment::Kind::None;
+  return !lights.empty() || !area_lights.empty() || environment.kind != Environment::Kind::none;
 }
 
 } // namespace slf::cook

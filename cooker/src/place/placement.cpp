@@ -2,7 +2,7 @@
 // object, and vertex mode; texel mode is texel_raster.cpp, overlap detection uv_overlap.cpp.
 // Based on: Miandji, Kronander & Unger 2013, Sec. 3 (HRDFs on a regular (u, v) grid, or per
 // vertex where no unique parameterization exists).
-#include "slf/cook/placement.h"
+#include "slf/cook/place/placement.h"
 
 #include <cstdint>
 #include <optional>

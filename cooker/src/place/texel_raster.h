@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "slf/cook/sample_points.h"
+#include "slf/cook/place/sample_points.h"
 #include "uv_geometry.h"
 
 namespace slf::cook::place {

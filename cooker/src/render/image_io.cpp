@@ -1,4 +1,4 @@
-#include "slf/cook/image_io.h"
+#include "slf/cook/render/image_io.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "slf/cook/render.h"
+#include "slf/cook/render/render.h"
 
 #include <atomic>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "slf/cook/random.h"
+#include "slf/cook/common/random.h"
 
 namespace slf::cook {
 

@@ -1,4 +1,4 @@
-#include "slf/decode.h"
+#include "slf/decode/decode.h"
 
 #include <vector>
 

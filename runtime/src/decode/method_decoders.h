@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <span>
 
-#include "slf/encoded_plane.h"
+#include "slf/core/encoded_plane.h"
 
 namespace slf::detail {
 

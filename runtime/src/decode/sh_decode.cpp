@@ -4,8 +4,8 @@
 #include <cstddef>
 
 #include "method_decoders.h"
-#include "slf/concentric_map.h"
-#include "slf/sh_basis.h"
+#include "slf/math/concentric_map.h"
+#include "slf/math/sh_basis.h"
 
 namespace slf::detail {
 

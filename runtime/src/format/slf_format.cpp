@@ -1,5 +1,5 @@
 // The record codecs, checksums, bit packing and size rules of slf_format.h.
-#include "slf/slf_format.h"
+#include "slf/format/slf_format.h"
 
 #include <cmath>
 

@@ -3,7 +3,7 @@
 // checksum, then the meaning of the checksummed fields; sections are bounds-checked before
 // any of their bytes are read, and every size is computed with overflow checks before
 // anything is allocated.
-#include "slf/slf_reader.h"
+#include "slf/format/slf_reader.h"
 
 #include <algorithm>
 #include <array>
@@ -25,7 +25,7 @@
 #include <fstream>
 #endif
 
-#include "slf/raw_slf.h"
+#include "slf/core/raw_slf.h"
 
 namespace slf {
 

@@ -1,7 +1,7 @@
 // The JSON cook config: every key reaches its setting, relative paths anchor at the config's
 // folder, and every mistake (unknown key, wrong type, out of range, bad JSON) is a CookError
 // naming the file and the key's path.
-#include "slf/cook/cook_config.h"
+#include "slf/cook/cook/cook_config.h"
 
 #include <gtest/gtest.h>
 

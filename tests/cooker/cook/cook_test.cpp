@@ -3,7 +3,7 @@
 // the thread count or on the caches; the caches skip exactly the work whose inputs did not
 // change (counted, not timed); the cooked glTF references the asset and keeps the input's
 // names, extras and unknown extensions; failures and cancels leave existing outputs intact.
-#include "slf/cook/cook.h"
+#include "slf/cook/cook/cook.h"
 
 #include <algorithm>
 #include <fstream>
@@ -12,9 +12,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "../import/gltf_test_util.h"
-#include "slf/cook/raw_slf_cache.h"
-#include "slf/slf_reader.h"
+#include "cooker/import/gltf_test_util.h"
+#include "slf/cook/bake/raw_slf_cache.h"
+#include "slf/format/slf_reader.h"
 
 namespace slf::cook {
 namespace {

@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "../import/gltf_test_util.h"
-#include "slf/cook/cook.h"
-#include "slf/slf_reader.h"
+#include "cooker/import/gltf_test_util.h"
+#include "slf/cook/cook/cook.h"
+#include "slf/format/slf_reader.h"
 
 namespace slf::cook {
 namespace {

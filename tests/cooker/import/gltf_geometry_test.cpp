@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "gltf_test_util.h"
-#include "slf/tangent_frame.h"
+#include "slf/math/tangent_frame.h"
 
 namespace slf::cook {
 namespace {
@@ -18,7 +18,7 @@ namespace {
 // area-weighted generation, which keeps the file's vertex sharing (Flat, the default, splits it).
 ImportOptions area_weighted() {
   ImportOptions o;
-  o.missing_normals = MissingNormals::AreaWeighted;
+  o.missing_normals = MissingNormals::area_weighted;
   return o;
 }
 
@@ -114,7 +114,7 @@ TEST_F(GltfGeometry, EveryIndexTypeAndLinesSkipped) {
   ASSERT_EQ(s.meshes.size(), 3u);
   for (const Mesh& m : s.meshes) EXPECT_EQ(m.primitives[0].indices, (std::vector<std::uint32_t>{2, 0, 1}));
   ASSERT_TRUE(std::any_of(s.warnings.begin(), s.warnings.end(),
-                          [](const ImportWarning& w) { return w.code == ImportWarningCode::SkippedNonTriangles; }));
+                          [](const ImportWarning& w) { return w.code == ImportWarningCode::skipped_non_triangles; }));
   EXPECT_EQ(s.stats.skipped_primitives, 1u);
 }
 
@@ -203,7 +203,7 @@ TEST_F(GltfGeometry, GeneratedNormals) {
 
   // The glTF spec's flat rule splits the shared corners.
   ImportOptions o;
-  o.missing_normals = MissingNormals::Flat;
+  o.missing_normals = MissingNormals::flat;
   const Scene fl = import_gltf(file, o);
   const Primitive& sf = fl.meshes[1].primitives[0];
   EXPECT_EQ(sf.positions.size(), idx.size());
@@ -265,7 +265,7 @@ TEST_F(GltfGeometry, NanPositionsDropTrianglesAndAreReported) {
   EXPECT_EQ(s.stats.nonfinite_vertices, 2u);
   EXPECT_EQ(s.stats.triangles, 2u);
   const auto w = std::find_if(s.warnings.begin(), s.warnings.end(),
-                              [](const ImportWarning& x) { return x.code == ImportWarningCode::DroppedNonFinite; });
+                              [](const ImportWarning& x) { return x.code == ImportWarningCode::dropped_non_finite; });
   ASSERT_NE(w, s.warnings.end());
   EXPECT_NE(w->message.find("2 triangles"), std::string::npos) << w->message;
   for (const glm::vec3& p : s.meshes[0].primitives[0].positions) EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
@@ -310,10 +310,10 @@ TEST_F(GltfGeometry, MaterialConventionsAndLights) {
   ASSERT_EQ(s.area_lights.size(), 1u);
   EXPECT_NEAR(s.area_lights[0].area, 0.5f, 1e-6f);
   ASSERT_EQ(s.lights.size(), 2u);
-  EXPECT_EQ(s.lights[0].type, LightType::Point);
+  EXPECT_EQ(s.lights[0].type, LightType::point);
   EXPECT_FLOAT_EQ(s.lights[0].radius, 0.05f);
   expect_near(s.lights[0].position, {0, 3, 0});
-  EXPECT_EQ(s.lights[1].type, LightType::Spot);
+  EXPECT_EQ(s.lights[1].type, LightType::spot);
   expect_near(s.lights[1].direction, {0, -1, 0}); // -90 degrees about x turns -Z into -Y
   EXPECT_FALSE(s.environment.is_default_sky);
 }
@@ -329,7 +329,7 @@ TEST_F(GltfGeometry, LatLongEnvironmentFromHdr) {
   ImportOptions o;
   o.environment = ImportOptions::EnvironmentOverride{std::nullopt, dir_ / "sky.hdr", glm::vec3(0.5f)};
   const Scene s = import_gltf(scene, o);
-  ASSERT_EQ(s.environment.kind, Environment::Kind::LatLong);
+  ASSERT_EQ(s.environment.kind, Environment::Kind::lat_long);
   ASSERT_EQ(s.environment.width, 2);
   ASSERT_EQ(s.environment.height, 1);
   EXPECT_NEAR(s.environment.rgb[0], 1.0f, 1e-6f);

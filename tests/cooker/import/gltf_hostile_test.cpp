@@ -182,7 +182,7 @@ TEST_F(GltfHostile, UnsupportedRequiredExtension) {
   b.doc["extensionsRequired"] = json::array();
   const Scene s = import_gltf(b.write(dir_));
   EXPECT_TRUE(std::any_of(s.warnings.begin(), s.warnings.end(), [](const ImportWarning& w) {
-    return w.code == ImportWarningCode::UnsupportedExtension && w.message.find("KHR_texture_transform") != std::string::npos;
+    return w.code == ImportWarningCode::unsupported_extension && w.message.find("KHR_texture_transform") != std::string::npos;
   }));
 }
 

@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "gltf_test_util.h"
-#include "slf/cook/gltf_import.h"
-#include "slf/cook/metal_ior.h"
-#include "slf/tangent_frame.h"
+#include "slf/cook/import/gltf_import.h"
+#include "slf/cook/import/metal_ior.h"
+#include "slf/math/tangent_frame.h"
 
 namespace slf::cook {
 namespace {
@@ -263,10 +263,10 @@ TEST(GltfSamples, UnlitSceneGetsTheDefaultSky) {
   SLF_REQUIRE_SAMPLES();
   const Scene s = import_gltf(samples_dir() / "Box/glTF/Box.gltf");
   EXPECT_TRUE(s.environment.is_default_sky);
-  EXPECT_EQ(s.environment.kind, Environment::Kind::Constant);
+  EXPECT_EQ(s.environment.kind, Environment::Kind::constant);
   EXPECT_EQ(s.environment.color, glm::vec3(kDefaultSkyRadiance));
   EXPECT_TRUE(std::any_of(s.warnings.begin(), s.warnings.end(),
-                          [](const ImportWarning& w) { return w.code == ImportWarningCode::DefaultSky; }));
+                          [](const ImportWarning& w) { return w.code == ImportWarningCode::default_sky; }));
 
   ImportOptions o;
   o.environment = ImportOptions::EnvironmentOverride{glm::vec3(0.25f, 0.5f, 1.0f), {}, glm::vec3(1.0f)};

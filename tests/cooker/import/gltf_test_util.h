@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include "slf/cook/gltf_import.h"
+#include "slf/cook/import/gltf_import.h"
 
 namespace slf::cook::testing {
 

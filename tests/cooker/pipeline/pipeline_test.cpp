@@ -7,16 +7,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "slf/cook/bake/embree_scene.h"
-#include "slf/cook/bake/lights.h"
-#include "slf/cook/encode_slf.h"
-#include "slf/cook/gltf_import.h"
-#include "slf/cook/metrics.h"
-#include "slf/cook/placement.h"
-#include "slf/cook/slf_bake.h"
-#include "slf/cook/slf_writer.h"
-#include "slf/decode.h"
-#include "slf/slf_reader.h"
+#include "slf/cook/trace/embree_scene.h"
+#include "slf/cook/trace/lights.h"
+#include "slf/cook/encode/encode_object.h"
+#include "slf/cook/import/gltf_import.h"
+#include "slf/cook/measure/metrics.h"
+#include "slf/cook/place/placement.h"
+#include "slf/cook/bake/slf_bake.h"
+#include "slf/cook/write/slf_writer.h"
+#include "slf/decode/decode.h"
+#include "slf/format/slf_reader.h"
 
 namespace slf::cook {
 namespace {
@@ -49,11 +49,11 @@ TEST(Pipeline, BoxTexturedCooksToAnAssetThatDecodesAsMeasured) {
   EXPECT_GT(raw.peak, 0.0f); // the default white sky has radiance 1
   for (float v : raw.plane(PlaneId::y).values) ASSERT_TRUE(std::isfinite(v));
 
-  SlfEncodeParams encode;
+  ObjectEncodeParams encode;
   encode.method = Method::ceob;
   encode.clusters = 2;
   for (auto& p : encode.planes) p.codec = {.k = 2, .t = 4};
-  const EncodedSlf encoded = encode_slf(raw, encode);
+  const EncodedObject encoded = encode_object(raw, encode);
 
   Placement where;
   where.kind = box.kind;

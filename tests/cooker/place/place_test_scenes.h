@@ -10,8 +10,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
-#include "slf/cook/sample_points.h"
-#include "slf/cook/scene.h"
+#include "slf/cook/place/sample_points.h"
+#include "slf/cook/import/scene.h"
 
 namespace slf::cook::test {
 

@@ -13,8 +13,8 @@
 #include <glm/geometric.hpp>
 
 #include "place_test_scenes.h"
-#include "slf/cook/placement.h"
-#include "slf/tangent_frame.h"
+#include "slf/cook/place/placement.h"
+#include "slf/math/tangent_frame.h"
 
 namespace slf::cook {
 namespace {

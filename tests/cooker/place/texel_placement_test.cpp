@@ -12,7 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "place_test_scenes.h"
-#include "slf/cook/placement.h"
+#include "slf/cook/place/placement.h"
 
 namespace slf::cook {
 namespace {

@@ -1,4 +1,4 @@
-#include "slf/cook/render.h"
+#include "slf/cook/render/render.h"
 
 #include <filesystem>
 #include <fstream>
@@ -6,10 +6,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "../bake/bake_test_scenes.h"
-#include "slf/cook/bake/embree_scene.h"
-#include "slf/cook/bake/lights.h"
-#include "slf/cook/image_io.h"
+#include "cooker/trace/bake_test_scenes.h"
+#include "slf/cook/trace/embree_scene.h"
+#include "slf/cook/trace/lights.h"
+#include "slf/cook/render/image_io.h"
 
 namespace slf::cook {
 namespace {
@@ -27,7 +27,7 @@ Scene furnace_quad(float rho, float sky) {
   Scene s;
   s.materials.push_back(test::lambert_material(glm::vec3(rho)));
   test::add_mesh(s, test::make_quad({-1, 0, 1}, {2, 0, 0}, {0, 0, -2}, 0), "floor");
-  s.environment.kind = Environment::Kind::Constant;
+  s.environment.kind = Environment::Kind::constant;
   s.environment.color = glm::vec3(sky);
   return s;
 }

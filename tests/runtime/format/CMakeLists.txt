@@ -1,6 +1,5 @@
-# Tests of the .slf format. Reader-only tests link slf_runtime alone (slf_runtime_tests); the
-# writer's, and those that need the encoder, go into slf_cooker_tests. Both executables exist
-# here: tests/CMakeLists.txt adds this folder after defining them.
+# Tests of the .slf format and reader; they link slf_runtime alone. The writer's tests are in
+# tests/cooker/write.
 target_sources(slf_runtime_tests PRIVATE
   slf_format_test.cpp
   slf_reader_test.cpp
@@ -14,11 +13,3 @@ add_dependencies(slf_runtime_tests slf-info)
 target_compile_definitions(slf_runtime_tests PRIVATE
   SLF_INFO_PATH="$<TARGET_FILE:slf-info>"
   SLF_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
-
-target_sources(slf_cooker_tests PRIVATE
-  slf_golden_writer_test.cpp
-  slf_writer_test.cpp
-)
-target_include_directories(slf_cooker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(slf_cooker_tests PRIVATE PkgConfig::slf_zstd)
-target_compile_definitions(slf_cooker_tests PRIVATE SLF_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")

@@ -1,5 +1,5 @@
 // The shared layout helpers of slf_format.h: byte order, records, bit packing, fp16.
-#include "slf/slf_format.h"
+#include "slf/format/slf_format.h"
 
 #include <bit>
 #include <cmath>

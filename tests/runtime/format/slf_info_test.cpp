@@ -16,7 +16,7 @@
 
 #include "golden_slf.h"
 #include "golden_slf_1_0.h"
-#include "slf/slf_diagnostics.h"
+#include "slf/format/slf_diagnostics.h"
 #include "slf_test_util.h"
 
 namespace slf::testing {

@@ -1,7 +1,7 @@
 // The reader against the golden bytes (1.1, and the frozen 1.0 ones) and hostile variants of
 // them: truncations, bit flips, lies in counts, offsets and sizes, zstd bombs, unknown features
 // and versions, broken sample lookups.
-#include "slf/slf_reader.h"
+#include "slf/format/slf_reader.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,7 +14,7 @@
 
 #include "golden_slf.h"
 #include "golden_slf_1_0.h"
-#include "slf/decode.h"
+#include "slf/decode/decode.h"
 #include "slf_test_util.h"
 
 namespace slf::testing {

@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "slf/slf_asset.h"
-#include "slf/slf_format.h"
+#include "slf/format/slf_asset.h"
+#include "slf/format/slf_format.h"
 
 namespace slf::testing {
 

@@ -1,0 +1,171 @@
+// Cooking a scene: import -> place -> bake (through the RawSlf cache) -> cluster -> encode
+// (through the encoding cache) -> write, the library function behind `slf-cook` (STYLE.md 1:
+// the tool parses arguments and calls this with one settings struct). docs/cook.md describes
+// the outputs, the caches and the report.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "slf/cook/encode/encode_object.h"
+#include "slf/cook/import/gltf_import.h"
+#include "slf/cook/measure/lod_metrics.h"
+#include "slf/cook/place/placement.h"
+#include "slf/cook/bake/slf_bake.h"
+
+namespace slf::cook {
+
+// Ranges of the cook's parameters, shared by the flags, the JSON config and cook_scene.
+inline constexpr std::size_t kMaxClusters = 65535;
+inline constexpr std::uint32_t kMaxExemplars = 65535;
+inline constexpr std::uint32_t kMaxSparsity = 65536;
+inline constexpr int kMaxAngular = 256;
+inline constexpr int kMaxSpp = 1 << 20;
+inline constexpr int kMaxLodLevels = 17; // lod_level_count(kMaxSparsity)
+inline constexpr std::uint32_t kDefaultCeobExemplars = 16;
+inline constexpr std::uint32_t kDefaultKsvdAtoms = 64; // at least; 2 t where that is more
+inline constexpr std::array<std::uint32_t, 3> kDefaultSparsity{32, 16, 16}; // the paper's t (Y, Cb, Cr)
+
+// Per-object settings that replace the scene-wide ones for one object (the config's
+// "objects" table, keyed by object name: the glTF node's name, else the mesh's). Unset fields
+// keep the scene-wide value.
+struct ObjectOverrides {
+  std::optional<int> resolution;
+  std::optional<int> spp;
+  std::optional<std::size_t> clusters;
+  std::optional<std::uint32_t> exemplars;
+  std::optional<std::array<std::uint32_t, 3>> sparsity;
+  std::optional<double> epsilon;
+};
+
+struct CookSettings {
+  std::filesystem::path scene;      // .gltf or .glb
+  std::filesystem::path output_dir; // receives <stem>.slf and <stem>.gltf/.glb (<stem>.<method>.* for several methods)
+  std::vector<Method> methods{Method::ceob};
+  std::size_t clusters = 8;                           // tau, per plane
+  // k: CEOB exemplar pairs, K-SVD atoms. Unset: CEOB 16 (the paper's), K-SVD max(64, 2 t) per
+  // plane (K-SVD needs k >= t). CPCA always uses k = t components.
+  std::optional<std::uint32_t> exemplars;
+  // t per plane (Y, Cb, Cr). Unset: kDefaultSparsity, except for K-SVD with `exemplars` set,
+  // whose t is then at most k (K-SVD needs t <= k).
+  std::optional<std::array<std::uint32_t, 3>> sparsity;
+  double epsilon = 0.0;                               // CEOB error threshold (docs/codecs.md)
+  bool chroma_subsample = false;                      // encode Cb, Cr at half angular resolution
+  int lod_levels = 4;                                 // LOD levels measured and advertised, >= 1
+  PlacementOptions placement;                         // resolution_overrides come from `objects`
+  BakeParams bake;                                    // m1, m2, incident_samples (spp), ...
+  std::optional<ImportOptions::EnvironmentOverride> environment;
+  std::map<std::string, ObjectOverrides> objects;     // every name must be an object of the scene
+  std::filesystem::path cache_dir;                    // empty: no cache
+  std::filesystem::path config_file; // where these settings came from (messages, dependencies); may be empty
+  std::uint64_t seed = 1;
+  int threads = 0;
+  bool write_gltf = true; // also write the scene referencing the asset (docs/cook.md)
+};
+
+// What went wrong, for the exit code (docs/cook.md): the scene or a file it names is bad,
+// the settings are, or a file could not be read or written.
+enum class CookErrorKind { invalid_input = 1, invalid_arguments = 2, io = 3, internal = 4 };
+
+// Every failure of cook_scene, with the parts of "<file>: <where>: <what>": file is the scene,
+// the config or the output it concerns; where the element or setting ("object 'Floor'",
+// "objects.Floor.resolution"), empty when the whole file is meant.
+class CookError : public std::runtime_error {
+public:
+  CookError(CookErrorKind kind, std::string file, std::string where, std::string what);
+  CookErrorKind kind() const { return kind_; }
+  const std::string& file() const { return file_; }
+  const std::string& where() const { return where_; }
+  const std::string& what_only() const { return what_; }
+
+private:
+  CookErrorKind kind_;
+  std::string file_, where_, what_;
+};
+
+// Checks every scene-independent setting against the ranges above; throws CookError
+// (invalid_arguments) naming the setting. cook_scene calls it first.
+void check_cook_settings(const CookSettings& settings);
+
+struct CookObjectReport {
+  std::string name;
+  std::string placement; // the placement report's reason
+  int resolution = 0;    // texel grid side (0 in vertex mode)
+  std::size_t hrdfs = 0;
+  bool cache_hit = false; // the RawSlf came from the cache
+  double bake_seconds = 0.0;
+  double cluster_seconds = 0.0;
+  struct Encoding {
+    Method method = Method::ceob;
+    std::size_t clusters = 0;  // tau as used (at most the HRDF count)
+    std::array<std::uint32_t, 3> k{}; // k per plane as requested (CPCA: t; K-SVD's default differs per plane)
+    // k per plane as stored: at most k, fewer where no cluster needs more (an emitter's
+    // near-constant HRDFs need one exemplar; Codec::train). For SH, its t basis functions.
+    std::array<std::uint32_t, 3> k_used{};
+    std::array<std::uint32_t, 3> sparsity{};
+    double epsilon = 0.0;
+    std::array<PlaneMetrics, 3> planes;
+    PlaneMetrics rgb;
+    std::array<std::size_t, 3> bytes{};
+    std::size_t raw_bytes = 0; // fp16 RawSlf size
+    bool cache_hit = false;    // the encoding came from the cache
+    double seconds = 0.0;      // encoding (without clustering); 0 on a cache hit
+    std::vector<LodLevelMetrics> lod; // levels 0 .. lod_levels - 1
+    std::size_t total_bytes() const { return bytes[0] + bytes[1] + bytes[2]; }
+  };
+  std::vector<Encoding> encodings; // one per method, in settings order
+};
+
+struct CookReport {
+  std::vector<CookObjectReport> objects;
+  std::vector<std::filesystem::path> outputs;      // every file written
+  std::vector<std::filesystem::path> dependencies; // every file the cook read (Scene::files)
+  std::vector<std::string> warnings;
+  // Work done, for the incremental tests and the report: bake_slf, cluster_object and
+  // encode_object calls that ran (cache hits do not count).
+  std::size_t bakes = 0, clusterings = 0, encodes = 0;
+  double import_seconds = 0.0, place_seconds = 0.0, bake_seconds = 0.0, cluster_seconds = 0.0,
+         encode_seconds = 0.0, write_seconds = 0.0, total_seconds = 0.0;
+};
+
+// Progress of one stage: "import", "place", "bake", "cluster", "encode", "write". done/total
+// count the stage's units (points for the bake; object-planes for clustering; object-method
+// pairs for encoding; files for writing); `item` names what is being worked on. Every stage
+// reports done = 0 first and done = total last. Return false to cancel: cook_scene throws
+// CookCancelled and writes nothing. Called on the cook's thread or, for the bake, from a
+// worker (never two at once).
+struct CookProgressInfo {
+  std::string stage;
+  std::string item;
+  std::size_t done = 0;
+  std::size_t total = 0;
+};
+using CookProgress = std::function<bool(const CookProgressInfo&)>;
+struct CookCancelled : std::runtime_error {
+  CookCancelled() : std::runtime_error("cancelled") {}
+};
+
+// Cooks settings.scene. Every output is staged (staged_file.h) and committed only after all of
+// them were written, so a failure or a cancel leaves existing outputs intact. With a cache
+// folder, a re-cook with unchanged bake inputs loads each object's RawSlf instead of baking,
+// and one with unchanged encoding inputs also loads its encodings instead of clustering and
+// encoding. Output bytes do not depend on settings.threads or on cache hits. Throws CookError
+// or CookCancelled.
+CookReport cook_scene(const CookSettings& settings, const CookProgress& progress = {});
+
+// The report as JSON text (slf-cook --report; docs/cook.md lists the fields).
+std::string cook_report_json(const CookReport& report);
+
+// A Make-syntax depfile: "<target>: <dependency> ..." with spaces and '$' escaped, one
+// dependency per continued line (what CMake's DEPFILE and Ninja's deps = gcc read).
+std::string make_depfile(const std::filesystem::path& target, const std::vector<std::filesystem::path>& dependencies);
+
+} // namespace slf::cook

@@ -1,0 +1,61 @@
+// Clustered Exemplar Orthogonal Bases (the paper, Section 4; based on Gurumoorthy et al.
+// 2010, "A Method for Compact Image Representation Using Sparse Matrix and Tensor
+// Projections onto Exemplar Orthonormal Bases").
+//
+// Training (Eq. 1-2) learns k pairs of orthogonal bases (U_a: m1 x m1, V_a: m2 x m2) per
+// cluster such that every training HRDF has a t-sparse projection S = U_a^T H V_a onto one
+// pair. Deterministic annealing: memberships M start at 1/k and sharpen as the temperature
+// parameter beta grows; at each beta the updates of S, U, V and M run sequentially until
+// the free energy settles. Each update minimises the free energy
+//   F = sum_ia M_ia E_ia + (1/beta) sum_ia M_ia log M_ia,  E_ia = ||H_i - U_a S_ia V_a^T||^2
+// over its own block (S: Parseval + hard threshold; U, V: orthogonal Procrustes, the polar
+// factor of Y (or Z) from its SVD; M: the softmax of Eq. 2), so F never increases at a
+// fixed beta. Training stops when M is near binary (Section 4).
+//
+// Testing (encode) projects an HRDF onto every exemplar pair of its cluster, nullifies the
+// smallest coefficients greedily while the error stays within epsilon (docs/codecs.md), and
+// keeps the pair that gives the sparsest result with the least error. Orthogonality makes
+// the error of dropping coefficients the sum of their squares, so no reconstruction is needed
+// to find the prefix; between the sparsest pairs, the real error at fp16 storage precision
+// decides (a rounded pair is only orthogonal to about 1e-3).
+//
+// Training ends by keeping the better of the trained pairs and their singular-basis start on
+// the whole cluster, and orders the pairs by use (Codec::train): a cluster of one distinct
+// HRDF needs one pair, and encode_plane stores no more than the plane's clusters need.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "slf/cook/encode/codec.h"
+
+namespace slf::cook {
+
+const Codec& ceob_codec();
+
+// What training did, for tests and reports.
+struct CeobTrace {
+  // Free energy after every update step (only filled when recording is requested: it costs
+  // one extra projection per step), with the beta level it was measured at.
+  std::vector<double> free_energy;
+  std::vector<int> level;
+  int levels = 0;          // beta values visited
+  int sweeps = 0;          // sequential update sweeps in total
+  double binariness = 0.0; // ||M - round(M)||^2 / n_train at the end
+  bool converged = false;  // binariness fell below membership_tolerance within the level cap
+  std::size_t training_size = 0;
+  bool kept_start = false; // the singular-basis start encoded the cluster better than training
+};
+
+// Trains one cluster's exemplars: the dictionary in the EncodedPlane CEOB layout (k pairs,
+// each sqrt(m1) U then sqrt(m2) V, row-major), ordered by use (Codec::train). `record` fills
+// trace->free_energy (slower). Deterministic in seed.
+TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
+                             CeobTrace* trace = nullptr, bool record = false);
+
+// Number of HRDFs of a cluster of nc that CEOB trains on: ceil(train_fraction * nc), but at
+// least min(nc, k) so that every exemplar can attract data.
+std::size_t ceob_training_size(std::size_t nc, const CodecParams& params);
+
+} // namespace slf::cook

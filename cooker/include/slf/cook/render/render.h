@@ -1,0 +1,53 @@
+// The reference renderer behind `slf-render`: a pinhole view of a scene with the bake's own
+// path tracer, so its images are the ground truth for image-space PSNR of decoded SLFs.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+
+#include <glm/vec3.hpp>
+
+#include "slf/cook/trace/path_tracer.h"
+#include "slf/cook/render/image_io.h"
+#include "slf/cook/import/scene.h"
+
+namespace slf::cook {
+
+struct PinholeCamera {
+  glm::vec3 position{0.0f, 0.0f, 5.0f};
+  glm::vec3 look_at{0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float vertical_fov = 0.7853982f; // radians
+};
+
+// The scene's glTF camera `index` (perspective only; its yfov, position and orientation).
+// Throws std::invalid_argument naming the index when it does not exist or is orthographic.
+PinholeCamera camera_from_scene(const Scene& scene, int index);
+// A camera that frames the scene's bounds from the front-right-above diagonal (+x, +y, +z),
+// for scenes without cameras.
+PinholeCamera framing_camera(glm::vec3 bounds_lo, glm::vec3 bounds_hi, float vertical_fov = 0.7853982f);
+
+struct RenderParams {
+  int width = 512;
+  int height = 512;
+  int spp = 64; // paths per pixel, stratified over the pixel
+  std::uint64_t seed = 1;
+  int threads = 0; // 0: all cores; the image does not depend on it
+};
+
+// Called after each finished row from the calling thread's view of progress; return false to
+// cancel (render_view then throws RenderCancelled).
+using RenderProgress = std::function<bool(int rows_done, int rows_total)>;
+struct RenderCancelled : std::runtime_error {
+  RenderCancelled() : std::runtime_error("render cancelled") {}
+};
+
+// Renders linear radiance. Each pixel has its own random stream (derive_seed(seed, pixel)),
+// so the result is bit-identical for any thread count. Throws std::invalid_argument for a size
+// or spp out of range (1..16384 per side, 1..1048576 spp) or a degenerate camera.
+RgbImage render_view(const PathTracer& tracer, const PinholeCamera& camera, const RenderParams& params,
+                     const RenderProgress& progress = {});
+
+} // namespace slf::cook

@@ -1,0 +1,651 @@
+// CEOB codec. based on: Miandji et al. 2013, Section 4, Eq. 1 (energy), Eq. 2 (updates) and
+// Eq. 4 (reconstruction); Gurumoorthy et al. 2010 for the derivation of the updates.
+#include "slf/cook/encode/codecs/ceob.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <tuple>
+#include <utility>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+#include <glm/gtc/packing.hpp>
+
+#include "slf/cook/cluster/kmeans.h"
+#include "slf/cook/common/random.h"
+
+namespace slf::cook {
+namespace {
+
+using Matrix = Eigen::MatrixXd;
+using MatrixF = Eigen::MatrixXf;
+using RowMatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Annealing schedule. beta is expressed relative to the mean HRDF energy so the schedule
+// does not depend on the data's units.
+constexpr double kBetaStart = 0.5;
+constexpr double kBetaGrowth = 2.0;
+constexpr int kMaxLevels = 48;
+constexpr int kMaxSweepsPerLevel = 4;
+constexpr double kSweepTolerance = 1e-3; // relative change of the free energy
+constexpr double kNegligibleMembership = 1e-9;
+
+// One exemplar pair. The projections (the bulk of the work) run in float on uf/vf; the
+// Procrustes updates accumulate and factor in double.
+struct Exemplar {
+  Matrix u; // m1 x m1
+  Matrix v; // m2 x m2
+  MatrixF uf, vf;
+  void refresh() {
+    uf = u.cast<float>();
+    vf = v.cast<float>();
+  }
+};
+
+// A t-sparse coefficient matrix: the kept entries of U^T H V.
+struct SparseS {
+  std::vector<int> row, col;
+  std::vector<double> value;
+  double kept_energy = 0.0; // sum of value^2
+};
+
+// A random orthogonal matrix: Q of the QR decomposition of a Gaussian matrix.
+Matrix random_orthogonal(int size, Rng& rng) {
+  Matrix g(size, size);
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i < size; ++i) g(i, j) = rng.normal();
+  Eigen::HouseholderQR<Matrix> qr(g);
+  return qr.householderQ() * Matrix::Identity(size, size);
+}
+
+// Whether the columns of q are orthonormal to near machine precision.
+bool orthonormal(const Matrix& q) {
+  return ((q.transpose() * q) - Matrix::Identity(q.cols(), q.cols())).cwiseAbs().maxCoeff() < 1e-9;
+}
+
+// The singular bases (P, W) of a small square matrix Y = P Sigma W^T. Eigen 3.4.0's
+// divide-and-conquer SVD (Debian 12's) returns singular vectors that are not orthogonal for
+// rank-deficient matrices of 16 rows or more (defects up to 5e-2 measured on rank-1 24 x 24
+// inputs), which is exactly what clusters of repeated HRDFs (emitters) produce; exemplars built
+// from them break Parseval, and training diverged to NaN (issue 8). Two-sided Jacobi is
+// orthogonal on every rank but twice as slow at 32 x 32 (0.70 against 0.36 ms here), so it
+// only redoes the rare factorisations whose vectors fail the check.
+std::pair<Matrix, Matrix> singular_bases(const Matrix& y) {
+  {
+    const Eigen::BDCSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    if (orthonormal(svd.matrixU()) && orthonormal(svd.matrixV())) return {svd.matrixU(), svd.matrixV()};
+  }
+  const Eigen::JacobiSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return {svd.matrixU(), svd.matrixV()};
+}
+
+// The orthogonal factor of Y's polar decomposition, Y (Y^T Y)^(-1/2) = P W^T from the SVD
+// Y = P Sigma W^T (Eq. 2). Stable when Y is near singular, where the inverse square root is not.
+Matrix polar_factor(const Matrix& y) {
+  const auto [p, w] = singular_bases(y);
+  return p * w.transpose();
+}
+
+// Keeps the t largest-magnitude entries of p (ties: lower row-major position first), as S.
+template <class Mat>
+SparseS sparsify(const Mat& p, std::uint32_t t) {
+  const int rows = static_cast<int>(p.rows()), cols = static_cast<int>(p.cols());
+  const int count = rows * cols;
+  const int keep = std::min<int>(static_cast<int>(t), count);
+  thread_local std::vector<float> magnitude, scratch;
+  thread_local std::vector<int> order;
+  magnitude.resize(static_cast<std::size_t>(count));
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) magnitude[static_cast<std::size_t>(r * cols + c)] = static_cast<float>(std::abs(p(r, c)));
+  // The keep-th largest magnitude by selection on a contiguous copy, then one ordered scan:
+  // everything above it, then ties at it in position order, so ties keep lower positions.
+  order.clear();
+  if (keep > 0) {
+    scratch.assign(magnitude.begin(), magnitude.end());
+    std::nth_element(scratch.begin(), scratch.begin() + (keep - 1), scratch.end(), std::greater<>());
+    const float threshold = scratch[static_cast<std::size_t>(keep - 1)];
+    for (int f = 0; f < count; ++f)
+      if (magnitude[static_cast<std::size_t>(f)] > threshold) order.push_back(f);
+    for (int f = 0; f < count && static_cast<int>(order.size()) < keep; ++f)
+      if (magnitude[static_cast<std::size_t>(f)] == threshold) order.push_back(f);
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const float ma = magnitude[static_cast<std::size_t>(a)], mb = magnitude[static_cast<std::size_t>(b)];
+    return ma != mb ? ma > mb : a < b;
+  });
+  SparseS s;
+  s.row.resize(static_cast<std::size_t>(keep));
+  s.col.resize(static_cast<std::size_t>(keep));
+  s.value.resize(static_cast<std::size_t>(keep));
+  for (int j = 0; j < keep; ++j) {
+    const int f = order[static_cast<std::size_t>(j)];
+    const auto jj = static_cast<std::size_t>(j);
+    s.row[jj] = f / cols;
+    s.col[jj] = f % cols;
+    s.value[jj] = static_cast<double>(p(f / cols, f % cols));
+    s.kept_energy += s.value[jj] * s.value[jj];
+  }
+  return s;
+}
+
+// ||H - U S V^T||^2 for any S (not only the projection's own entries).
+double reconstruction_energy(const Matrix& h, const Exemplar& e, const SparseS& s) {
+  Matrix r = h;
+  for (std::size_t j = 0; j < s.value.size(); ++j) r.noalias() -= s.value[j] * e.u.col(s.row[j]) * e.v.col(s.col[j]).transpose();
+  return r.squaredNorm();
+}
+
+struct Trainer {
+  const std::vector<Matrix>& h;   // training HRDFs, m1 x m2
+  const std::vector<MatrixF>& hf; // the same in float, for the projections
+  std::uint32_t t;
+  std::vector<Exemplar> ex;
+  std::vector<std::vector<SparseS>> s; // [i][a]
+  Matrix energy;                       // E_ia
+  Matrix membership;                   // M_ia
+  std::vector<double> norm2;           // ||H_i||^2
+  double beta = 0.0;
+
+  std::size_t n() const { return h.size(); }
+  std::size_t k() const { return ex.size(); }
+
+  // S update for every (i, a), then E_ia by Parseval: ||H||^2 - ||S||^2 (the dropped
+  // coefficients' energy), exact because S holds projection entries and U, V are orthogonal.
+  void update_s() {
+    for (std::size_t i = 0; i < n(); ++i) {
+      for (std::size_t a = 0; a < k(); ++a) {
+        const MatrixF p = ex[a].uf.transpose() * hf[i] * ex[a].vf;
+        s[i][a] = sparsify(p, t);
+        energy(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a)) = std::max(0.0, norm2[i] - s[i][a].kept_energy);
+      }
+    }
+  }
+
+  // U_a = polar(Y_a), Y_a = sum_i M_ia H_i V_a S_ia^T (Eq. 2).
+  void update_u() {
+    for (std::size_t a = 0; a < k(); ++a) {
+      Matrix y = Matrix::Zero(ex[a].u.rows(), ex[a].u.cols());
+      for (std::size_t i = 0; i < n(); ++i) {
+        const double w = membership(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
+        if (w < kNegligibleMembership) continue;
+        const SparseS& si = s[i][a];
+        for (std::size_t j = 0; j < si.value.size(); ++j)
+          y.col(si.row[j]).noalias() += (w * si.value[j]) * (h[i] * ex[a].v.col(si.col[j]));
+      }
+      if (y.squaredNorm() > 0.0) ex[a].u = polar_factor(y);
+      ex[a].refresh();
+    }
+  }
+
+  // V_a = polar(Z_a), Z_a = sum_i M_ia H_i^T U_a S_ia (Eq. 2).
+  void update_v() {
+    for (std::size_t a = 0; a < k(); ++a) {
+      Matrix z = Matrix::Zero(ex[a].v.rows(), ex[a].v.cols());
+      for (std::size_t i = 0; i < n(); ++i) {
+        const double w = membership(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
+        if (w < kNegligibleMembership) continue;
+        const SparseS& si = s[i][a];
+        for (std::size_t j = 0; j < si.value.size(); ++j)
+          z.col(si.col[j]).noalias() += (w * si.value[j]) * (h[i].transpose() * ex[a].u.col(si.row[j]));
+      }
+      if (z.squaredNorm() > 0.0) ex[a].v = polar_factor(z);
+      ex[a].refresh();
+    }
+  }
+
+  // M_ia = 1 / sum_b exp(beta (E_ia - E_ib)) (Eq. 2), evaluated as a shifted softmax.
+  void update_m() {
+    for (Eigen::Index i = 0; i < membership.rows(); ++i) {
+      const double lowest = energy.row(i).minCoeff();
+      double total = 0.0;
+      for (Eigen::Index a = 0; a < membership.cols(); ++a) total += membership(i, a) = std::exp(-beta * (energy(i, a) - lowest));
+      membership.row(i) /= total;
+    }
+  }
+
+  // The free energy with E recomputed from the current U, S, V (used when recording).
+  double free_energy_exact() const {
+    double f = 0.0;
+    for (std::size_t i = 0; i < n(); ++i)
+      for (std::size_t a = 0; a < k(); ++a) {
+        const double w = membership(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
+        f += w * reconstruction_energy(h[i], ex[a], s[i][a]);
+        if (w > 0.0) f += w * std::log(w) / beta;
+      }
+    return f;
+  }
+
+  // The free energy from the cached E (valid right after update_s).
+  double free_energy_cached() const {
+    double f = 0.0;
+    for (Eigen::Index i = 0; i < membership.rows(); ++i)
+      for (Eigen::Index a = 0; a < membership.cols(); ++a) {
+        const double w = membership(i, a);
+        f += w * energy(i, a);
+        if (w > 0.0) f += w * std::log(w) / beta;
+      }
+    return f;
+  }
+
+  double binariness() const {
+    return (membership.array() - membership.array().round()).square().sum() / static_cast<double>(n());
+  }
+};
+
+// The stored layout: each pair as sqrt(m1) U then sqrt(m2) V (codec.h, "storage scale"), so
+// that a coefficient is S / sqrt(m1 m2), in radiance units.
+std::vector<float> pack_dictionary(const std::vector<Exemplar>& ex) {
+  std::vector<float> out;
+  for (const Exemplar& e : ex) {
+    for (const Matrix* m : {&e.u, &e.v}) {
+      const double scale = std::sqrt(static_cast<double>(m->rows()));
+      for (Eigen::Index r = 0; r < m->rows(); ++r)
+        for (Eigen::Index c = 0; c < m->cols(); ++c) out.push_back(static_cast<float>(scale * (*m)(r, c)));
+    }
+  }
+  return out;
+}
+
+std::size_t pair_size(int m1, int m2) { return static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2; }
+
+// An HRDF's fit to one stored exemplar pair: the sparsest prefix of its coefficients (in
+// descending magnitude) whose dropped energy fits the budget, at most t long.
+struct ExemplarFit {
+  SparseS all;           // the t largest coefficients, in radiance units
+  std::size_t count = 0; // the prefix kept
+  double error = 0.0;    // squared error of that prefix (Parseval estimate)
+};
+
+// What encoding one HRDF needs, computed once for all its exemplar fits.
+struct HrdfTarget {
+  Eigen::Map<const RowMatrixF> h;
+  double total = 0.0;  // ||H||^2
+  double budget = 0.0; // epsilon's squared-error budget: m (epsilon peak)^2
+};
+
+HrdfTarget target_of(std::span<const float> hrdf, const CodecParams& p, int m1, int m2) {
+  const Eigen::Map<const RowMatrixF> h(hrdf.data(), m1, m2);
+  const double m = static_cast<double>(m1) * m2;
+  return {h, h.cast<double>().squaredNorm(), m * p.epsilon * p.epsilon * p.peak * p.peak};
+}
+
+ExemplarFit fit_exemplar(const float* pair, const HrdfTarget& target, const CodecParams& p, int m1, int m2) {
+  const Eigen::Map<const RowMatrixF> u(pair, m1, m1);
+  const Eigen::Map<const RowMatrixF> v(pair + static_cast<std::size_t>(m1) * m1, m2, m2);
+  const auto m = static_cast<float>(m1 * m2);
+  // S = U^T H V with U, V orthonormal; the stored pair is scaled by sqrt(m1), sqrt(m2), so
+  // its projection is m S and the stored coefficient S / sqrt(m) is that divided by m.
+  const MatrixF proj = (u.transpose() * target.h * v) / m;
+  ExemplarFit fit;
+  const std::size_t cap = std::min<std::size_t>(p.t, static_cast<std::size_t>(m1) * m2);
+  fit.all = sparsify(proj, static_cast<std::uint32_t>(cap));
+  // Greedy nullification: with the coefficients sorted by magnitude, dropping the smallest
+  // ones costs exactly their squares (Parseval, m times the stored squares). Without a
+  // threshold every non-zero is kept (up to t): the estimate, which rounding biases, must not
+  // cut the prefix short where the caller asked for t coefficients.
+  double kept = 0.0;
+  fit.error = target.total;
+  while (fit.count < cap && (target.budget == 0.0 || fit.error > target.budget) && fit.all.value[fit.count] != 0.0) {
+    kept += static_cast<double>(m) * fit.all.value[fit.count] * fit.all.value[fit.count];
+    ++fit.count;
+    fit.error = std::max(0.0, target.total - kept);
+  }
+  return fit;
+}
+
+float stored_value(double v, const CodecParams& p) {
+  const auto f = static_cast<float>(v);
+  return p.storage_fp16 ? glm::unpackHalf1x16(glm::packHalf1x16(f)) : f;
+}
+
+// ||H - sum_j s_j U(:, r_j) V(:, c_j)^T||^2 for the first `count` coefficients of `fit`, with
+// the values as they will be stored: the real error, where Parseval only estimates it.
+double exact_error(const float* pair, const HrdfTarget& target, const ExemplarFit& fit, std::size_t count,
+                   const CodecParams& p, int m1, int m2) {
+  const Eigen::Map<const RowMatrixF> u(pair, m1, m1);
+  const Eigen::Map<const RowMatrixF> v(pair + static_cast<std::size_t>(m1) * m1, m2, m2);
+  Matrix residual = target.h.cast<double>();
+  for (std::size_t j = 0; j < count; ++j)
+    residual.noalias() -= static_cast<double>(stored_value(fit.all.value[j], p)) * u.col(fit.all.row[j]).cast<double>() *
+                          v.col(fit.all.col[j]).cast<double>().transpose();
+  return residual.squaredNorm();
+}
+
+// Fits of one HRDF to each of the first `k` pairs of `dictionary`.
+std::vector<ExemplarFit> fit_all(std::span<const float> dictionary, std::uint32_t k, const HrdfTarget& target,
+                                 const CodecParams& p, int m1, int m2) {
+  std::vector<ExemplarFit> fits;
+  fits.reserve(k);
+  for (std::uint32_t a = 0; a < k; ++a) fits.push_back(fit_exemplar(dictionary.data() + pair_size(m1, m2) * a, target, p, m1, m2));
+  return fits;
+}
+
+// The index of the best fit: fewest coefficients, then least error (ties: lower index).
+std::size_t best_fit(const std::vector<ExemplarFit>& fits) {
+  std::size_t best = 0;
+  for (std::size_t a = 1; a < fits.size(); ++a)
+    if (fits[a].count < fits[best].count || (fits[a].count == fits[best].count && fits[a].error < fits[best].error)) best = a;
+  return best;
+}
+
+// Two exemplars whose errors on an HRDF differ by less than this fraction of its energy
+// (2^-20, about 1e-6) are interchangeable: that is the order of the error fp16 storage itself
+// adds (5e-7 of the energy measured on a lobe HRDF at 16 x 8; degenerate_cluster_test). On
+// the emitters of emissive_scene_test it keeps one exemplar where four cost 2.1 times the
+// bytes for 0.5 dB.
+constexpr double kInterchangeable = 1.0 / (1024.0 * 1024.0);
+
+// How every HRDF of a cluster fits every exemplar of a dictionary: (count, error) per pair,
+// the one pass over the cluster that both the start-or-trained choice and the ordering by use
+// read.
+struct ClusterFits {
+  std::size_t k = 0;
+  std::vector<std::size_t> count; // [i * k + a]
+  std::vector<double> error;      // [i * k + a]
+  std::vector<double> slack;      // [i]: what an exemplar may lose on HRDF i and still serve it
+  std::vector<std::size_t> best;  // [i]: best_fit
+  std::size_t coefficients = 0;   // summed over the best fits: what encoding would give
+  double total_error = 0.0;
+};
+
+ClusterFits fit_cluster(std::span<const float> dictionary, const HrdfSet& cluster, const CodecParams& p) {
+  const std::size_t nc = cluster.count();
+  ClusterFits out;
+  out.k = p.k;
+  out.count.resize(nc * p.k);
+  out.error.resize(nc * p.k);
+  out.slack.resize(nc);
+  out.best.resize(nc);
+  for (std::size_t i = 0; i < nc; ++i) {
+    const HrdfTarget target = target_of(cluster.hrdf(i), p, cluster.m1, cluster.m2);
+    const std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, cluster.m1, cluster.m2);
+    const std::size_t b = best_fit(fits);
+    for (std::size_t a = 0; a < p.k; ++a) {
+      out.count[i * p.k + a] = fits[a].count;
+      out.error[i * p.k + a] = fits[a].error;
+    }
+    out.best[i] = b;
+    out.slack[i] = std::max(target.budget, fits[b].error + kInterchangeable * target.total);
+    out.coefficients += fits[b].count;
+    out.total_error += fits[b].error;
+  }
+  return out;
+}
+
+// Reorders the exemplars of `dictionary` so that the first `useful` of them serve every HRDF of
+// the cluster as well as all k do: an HRDF is served by an exemplar that fits it with as few
+// coefficients as its best one and an error within its error budget or interchangeable with
+// the best (kInterchangeable). Greedy set cover: repeatedly take the exemplar serving the most
+// HRDFs not served yet. A cluster of one distinct HRDF (an emitter) needs one exemplar.
+TrainedDictionary order_by_use(const std::vector<float>& dictionary, const ClusterFits& fits, int m1, int m2) {
+  const std::size_t k = fits.k, nc = fits.best.size();
+  const auto serves = [&](std::size_t a, std::size_t i) {
+    const std::size_t best = i * k + fits.best[i];
+    return fits.count[i * k + a] <= fits.count[best] && fits.error[i * k + a] <= fits.slack[i];
+  };
+  std::vector<std::size_t> order;
+  std::vector<char> taken(k, 0), served(nc, 0);
+  std::size_t remaining = nc;
+  while (remaining > 0) {
+    std::size_t pick = k, most = 0;
+    for (std::size_t a = 0; a < k; ++a) {
+      if (taken[a]) continue;
+      std::size_t gain = 0;
+      for (std::size_t i = 0; i < nc; ++i) gain += !served[i] && serves(a, i);
+      if (gain > most) {
+        most = gain;
+        pick = a;
+      }
+    }
+    if (pick == k) break; // cannot happen: every HRDF's best exemplar serves it
+    taken[pick] = 1;
+    order.push_back(pick);
+    for (std::size_t i = 0; i < nc; ++i)
+      if (!served[i] && serves(pick, i)) {
+        served[i] = 1;
+        --remaining;
+      }
+  }
+  TrainedDictionary out;
+  out.useful = static_cast<std::uint32_t>(std::max<std::size_t>(order.size(), 1));
+  for (std::size_t a = 0; a < k; ++a)
+    if (!taken[a]) order.push_back(a);
+  const std::size_t pair = pair_size(m1, m2);
+  out.values.resize(dictionary.size());
+  for (std::size_t slot = 0; slot < k; ++slot)
+    std::copy_n(dictionary.begin() + static_cast<std::ptrdiff_t>(order[slot] * pair), pair,
+                out.values.begin() + static_cast<std::ptrdiff_t>(slot * pair));
+  return out;
+}
+
+class CeobCodec final : public Codec {
+public:
+  Method method() const override { return Method::ceob; }
+
+  void check(const CodecParams& p, int m1, int m2) const override {
+    // Positions pack as (row << 16) | col, and validate() caps resolutions at 4096.
+    if (m1 <= 0 || m2 <= 0 || m1 > 4096 || m2 > 4096)
+      throw std::invalid_argument(fmt::format("CEOB: angular resolution {}x{} is out of range [1, 4096]", m1, m2));
+    const auto m = static_cast<std::uint32_t>(m1 * m2);
+    if (p.k == 0 || p.k > 65535)
+      throw std::invalid_argument(fmt::format("CEOB: k = {} exemplar pairs is out of range [1, 65535]", p.k));
+    if (p.t == 0 || p.t > m)
+      throw std::invalid_argument(fmt::format("CEOB: t = {} coefficients is out of range [1, {}] (m1*m2)", p.t, m));
+    if (!(p.epsilon >= 0.0) || !std::isfinite(p.epsilon))
+      throw std::invalid_argument(fmt::format("CEOB: epsilon = {} must be a finite value >= 0", p.epsilon));
+    if (!(p.peak > 0.0) || !std::isfinite(p.peak))
+      throw std::invalid_argument(fmt::format("CEOB: peak = {} must be finite and > 0", p.peak));
+    if (!(p.train_fraction > 0.0 && p.train_fraction <= 1.0))
+      throw std::invalid_argument(fmt::format("CEOB: training fraction {} is out of range (0, 1]", p.train_fraction));
+    if (!(p.membership_tolerance > 0.0 && p.membership_tolerance < 1.0))
+      throw std::invalid_argument(
+          fmt::format("CEOB: membership tolerance {} is out of range (0, 1)", p.membership_tolerance));
+  }
+
+  std::uint32_t atoms(const CodecParams& p) const override { return p.k; }
+
+  TrainedDictionary train(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed) const override {
+    return train_ceob(cluster, p, seed);
+  }
+
+  std::vector<float> keep_atoms(std::span<const float> dictionary, const CodecParams& p, int m1, int m2,
+                                std::uint32_t count) const override {
+    const std::size_t floats = pair_size(m1, m2) * std::min(count, p.k); // pairs are contiguous
+    return {dictionary.begin(), dictionary.begin() + static_cast<std::ptrdiff_t>(floats)};
+  }
+
+  HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf, const CodecParams& p, int m1,
+                  int m2) const override {
+    const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
+    const std::size_t pair = pair_size(m1, m2);
+    if (hrdf.size() != m || dictionary.size() != pair * p.k)
+      throw std::invalid_argument(fmt::format("CEOB: encode got {} values and a {}-float dictionary, expected {} and {}",
+                                              hrdf.size(), dictionary.size(), m, pair * p.k));
+    const HrdfTarget target = target_of(hrdf, p, m1, m2);
+    std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, m1, m2);
+    std::size_t best = best_fit(fits);
+    // Parseval is exact only for an exactly orthogonal pair; an fp16-rounded pair is orthogonal
+    // to about 1e-3, which biases each estimate by up to that fraction of the HRDF's energy:
+    // far more than the differences between good exemplars, and between the near-identical
+    // exemplars of a cluster of repeated HRDFs. Decide between the sparsest fits by their real
+    // error at storage precision instead (the estimate chose wrongly, by 35 dB, on a cluster of
+    // one HRDF; degenerate_cluster_test).
+    if (p.storage_fp16) {
+      double best_error = std::numeric_limits<double>::infinity();
+      for (std::size_t a = 0; a < fits.size(); ++a) {
+        if (fits[a].count != fits[best].count) continue;
+        fits[a].error = exact_error(dictionary.data() + pair * a, target, fits[a], fits[a].count, p, m1, m2);
+        if (fits[a].error < best_error) {
+          best_error = fits[a].error;
+          best = a;
+        }
+      }
+    }
+    const ExemplarFit& chosen = fits[best];
+    std::size_t count = chosen.count;
+    if (target.budget > 0.0 && count > 0)
+      count = verify_budget(dictionary.data() + pair * best, target, chosen, count, p, m1, m2);
+    HrdfCode code;
+    code.exemplar = static_cast<std::uint16_t>(best);
+    code.coefficients.resize(count);
+    for (std::size_t j = 0; j < count; ++j)
+      code.coefficients[j] = {ceob_index(static_cast<std::uint32_t>(chosen.all.row[j]), static_cast<std::uint32_t>(chosen.all.col[j])),
+                              stored_value(chosen.all.value[j], p)};
+    return code;
+  }
+
+private:
+  // Parseval is exact only for an exactly orthogonal pair and unrounded coefficients; the
+  // stored pair and values are fp16. Measure the real error of the chosen prefix with the
+  // values as they will be stored, and lengthen it (up to t) until epsilon holds, so the
+  // threshold is a guarantee at storage precision.
+  static std::size_t verify_budget(const float* pair, const HrdfTarget& target, const ExemplarFit& fit, std::size_t count,
+                                   const CodecParams& p, int m1, int m2) {
+    const Eigen::Map<const RowMatrixF> u(pair, m1, m1);
+    const Eigen::Map<const RowMatrixF> v(pair + static_cast<std::size_t>(m1) * m1, m2, m2);
+    Matrix residual = target.h.cast<double>();
+    const auto subtract = [&](std::size_t j) {
+      residual.noalias() -= static_cast<double>(stored_value(fit.all.value[j], p)) * u.col(fit.all.row[j]).cast<double>() *
+                            v.col(fit.all.col[j]).cast<double>().transpose();
+    };
+    for (std::size_t j = 0; j < count; ++j) subtract(j);
+    while (residual.squaredNorm() > target.budget && count < fit.all.value.size() && fit.all.value[count] != 0.0)
+      subtract(count++);
+    return count;
+  }
+
+  std::size_t byte_cost(const EncodedPlane& plane) const override {
+    std::uint32_t max_count = 0;
+    for (std::size_t i = 0; i < plane.n(); ++i) max_count = std::max<std::uint32_t>(max_count, static_cast<std::uint32_t>(plane.coefficient_count(i)));
+    const unsigned position_bits = index_bits(static_cast<std::uint64_t>(plane.m1)) + index_bits(static_cast<std::uint64_t>(plane.m2));
+    return plane.dictionary.size() * 2                                   // fp16 exemplar pairs
+           + plane.coefficients.size() * 2                               // fp16 values
+           + packed_bytes(plane.coefficients.size(), position_bits)      // (row, column) of each
+           + packed_bytes(plane.n(), index_bits(plane.atoms))            // exemplar id M_i
+           + coefficient_count_bytes(plane, max_count) + cluster_id_bytes(plane);
+  }
+};
+
+} // namespace
+
+std::size_t ceob_training_size(std::size_t nc, const CodecParams& params) {
+  const auto fraction = static_cast<std::size_t>(std::ceil(params.train_fraction * static_cast<double>(nc)));
+  return std::clamp<std::size_t>(std::max<std::size_t>(fraction, std::min<std::size_t>(nc, params.k)), 1, nc);
+}
+
+TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, CeobTrace* trace,
+                             bool record) {
+  const std::size_t nc = cluster.count();
+  if (nc == 0) throw std::invalid_argument("CEOB: cannot train on an empty cluster");
+  const int m1 = cluster.m1, m2 = cluster.m2;
+
+  // The training subset: K-Means++ seeding inside the cluster picks HRDFs that are far apart
+  // radiometrically, so rare highlights are represented (Section 4).
+  const std::size_t count = ceob_training_size(nc, p);
+  const std::vector<std::size_t> picked = kmeanspp_seed(cluster, count, derive_seed(seed, 1));
+  std::vector<Matrix> h;
+  std::vector<MatrixF> hf;
+  h.reserve(count);
+  hf.reserve(count);
+  for (std::size_t i : picked) {
+    const Eigen::Map<const RowMatrixF> hi(cluster.hrdf(i).data(), m1, m2);
+    hf.push_back(hi);
+    h.push_back(hi.cast<double>());
+  }
+
+  Rng rng(derive_seed(seed, 2));
+  Trainer tr{h, hf, p.t, {}, {}, {}, {}, {}, 0.0};
+  tr.ex.resize(p.k);
+  // Exemplar a starts as the singular bases of training HRDF a (the K-Means++ picks are far
+  // apart, so the starting pairs are diverse): its own projection is then diagonal, and HRDFs
+  // like it are sparse from the first S update. Random orthogonal starts (the paper's) leave
+  // near-low-rank data, such as an emitter's constant HRDFs, at a fixed point where S stays
+  // dense: 27 dB against 42.5 dB for the content scene's ceiling light, and a LOD level 1 of
+  // its diffuse room at 31.6 dB against 57.2 dB (docs/codecs.md). A cluster with fewer HRDFs
+  // than exemplars fills the rest with random orthogonal pairs.
+  for (std::size_t a = 0; a < tr.ex.size(); ++a) {
+    Exemplar& e = tr.ex[a];
+    if (a < count) {
+      std::tie(e.u, e.v) = singular_bases(h[a]);
+    } else {
+      e.u = random_orthogonal(m1, rng);
+      e.v = random_orthogonal(m2, rng);
+    }
+    e.refresh();
+  }
+  tr.s.assign(count, std::vector<SparseS>(p.k));
+  tr.energy = Matrix::Zero(static_cast<Eigen::Index>(count), p.k);
+  tr.membership = Matrix::Constant(static_cast<Eigen::Index>(count), p.k, 1.0 / p.k);
+  tr.norm2.resize(count);
+  double mean_energy = 0.0;
+  for (std::size_t i = 0; i < count; ++i) mean_energy += tr.norm2[i] = h[i].squaredNorm();
+  mean_energy /= static_cast<double>(count);
+
+  CeobTrace local;
+  CeobTrace& out = trace ? *trace : local;
+  out = {};
+  out.training_size = count;
+  const std::vector<float> start = pack_dictionary(tr.ex);
+  if (!(mean_energy > 0.0)) // all-black cluster: any basis is exact
+    return order_by_use(start, fit_cluster(start, cluster, p), m1, m2);
+
+  const auto note = [&](int level) {
+    if (!record) return;
+    out.free_energy.push_back(tr.free_energy_exact());
+    out.level.push_back(level);
+  };
+
+  tr.beta = kBetaStart / mean_energy;
+  tr.update_s();
+  for (int level = 0; level < kMaxLevels; ++level) {
+    out.levels = level + 1;
+    note(level);
+    double previous = tr.free_energy_cached();
+    for (int sweep = 0; sweep < kMaxSweepsPerLevel; ++sweep) {
+      ++out.sweeps;
+      tr.update_u();
+      note(level);
+      tr.update_v();
+      note(level);
+      tr.update_s();
+      note(level);
+      tr.update_m();
+      note(level);
+      const double current = tr.free_energy_cached();
+      const double change = std::abs(previous - current) / std::max(std::abs(previous), 1e-300);
+      previous = current;
+      if (change < kSweepTolerance) break;
+    }
+    if (tr.binariness() < p.membership_tolerance) {
+      out.converged = true;
+      break;
+    }
+    tr.beta *= kBetaGrowth;
+  }
+  out.binariness = tr.binariness();
+  // Deterministic annealing starts hot, where every exemplar is pulled towards every HRDF, and
+  // may settle in a worse minimum of Eq. 1 than the singular-basis start it began from (on a
+  // cluster of two distinct 16 x 8 HRDFs and k = 2 the start is exact to fp16, while the
+  // trained pairs left 2.4e-4 of the energy). Keep whichever encodes the whole cluster
+  // better, so that training never loses to its own start.
+  const std::vector<float> trained = pack_dictionary(tr.ex);
+  ClusterFits trained_fits = fit_cluster(trained, cluster, p);
+  ClusterFits start_fits = fit_cluster(start, cluster, p);
+  const bool by_sparsity = p.epsilon > 0.0; // with a threshold, fewer coefficients is the goal
+  const bool start_wins = by_sparsity ? std::pair(start_fits.coefficients, start_fits.total_error) <
+                                            std::pair(trained_fits.coefficients, trained_fits.total_error)
+                                      : start_fits.total_error < trained_fits.total_error;
+  out.kept_start = start_wins;
+  return start_wins ? order_by_use(start, start_fits, m1, m2) : order_by_use(trained, trained_fits, m1, m2);
+}
+
+const Codec& ceob_codec() {
+  static const CeobCodec codec;
+  return codec;
+}
+
+} // namespace slf::cook

@@ -1,0 +1,7 @@
+# The cooker's command-line tools: thin layers over library entry points.
+foreach(tool slf-eval slf-cook slf-render)
+  string(REPLACE "-" "_" source ${tool})
+  add_executable(${tool} ${source}.cpp)
+  target_link_libraries(${tool} PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
+  slf_target_defaults(${tool})
+endforeach()

@@ -1,0 +1,87 @@
+#include "slf/core/encoded_plane.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "slf/math/sh_basis.h"
+
+namespace slf {
+
+std::string_view method_name(Method m) {
+  switch (m) {
+  case Method::ceob: return "ceob";
+  case Method::cpca: return "cpca";
+  case Method::sh: return "sh";
+  case Method::ksvd: return "ksvd";
+  }
+  return "unknown";
+}
+
+std::size_t dictionary_size(Method method, int m1, int m2, std::uint32_t atoms) {
+  const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
+  switch (method) {
+  case Method::ceob:
+    return atoms * (static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2);
+  case Method::cpca: return m + m * atoms;
+  case Method::ksvd: return m * atoms;
+  case Method::sh: return 0;
+  }
+  return 0;
+}
+
+std::string validate(const EncodedPlane& p) {
+  if (static_cast<int>(p.method) >= kMethodCount) return fmt::format("unknown method {}", static_cast<int>(p.method));
+  if (p.m1 <= 0 || p.m2 <= 0 || p.m1 > 4096 || p.m2 > 4096)
+    return fmt::format("angular resolution {}x{} out of range", p.m1, p.m2);
+  if (p.subsample != 1 && p.subsample != 2) return fmt::format("subsample {} is not 1 or 2", p.subsample);
+  if (p.atoms == 0) return "atom count is 0";
+  if (p.method == Method::sh && p.atoms > static_cast<std::uint32_t>((kShMaxBand + 1) * (kShMaxBand + 1)))
+    return fmt::format("SH basis functions {} exceed {} (bands 0..{})", p.atoms, (kShMaxBand + 1) * (kShMaxBand + 1),
+                       kShMaxBand);
+  const std::size_t n = p.n();
+  const std::size_t clusters = p.clusters();
+  if (clusters == 0) return "no clusters";
+  if (p.dictionary_offset.front() != 0 || p.dictionary_offset.back() != p.dictionary.size())
+    return "dictionary offsets do not span the dictionary";
+  const std::size_t dict = dictionary_size(p.method, p.m1, p.m2, p.atoms);
+  for (std::size_t c = 0; c < clusters; ++c) {
+    if (p.dictionary_offset[c + 1] < p.dictionary_offset[c] || p.dictionary_offset[c + 1] - p.dictionary_offset[c] != dict)
+      return fmt::format("cluster {}: dictionary holds {} floats, expected {}", c,
+                         p.dictionary_offset[c + 1] - p.dictionary_offset[c], dict);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.cluster_of[i] >= clusters) return fmt::format("HRDF {}: cluster {} >= {}", i, p.cluster_of[i], clusters);
+  if (p.method == Method::ceob) {
+    if (p.exemplar_of.size() != n) return "exemplar ids: one per HRDF expected";
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.exemplar_of[i] >= p.atoms) return fmt::format("HRDF {}: exemplar {} >= {}", i, p.exemplar_of[i], p.atoms);
+  } else if (!p.exemplar_of.empty()) {
+    return "exemplar ids present for a method without exemplars";
+  }
+  if (p.coefficient_offset.size() != n + 1 || p.coefficient_offset.front() != 0 ||
+      p.coefficient_offset.back() != p.coefficients.size())
+    return "coefficient offsets do not span the coefficients";
+  // Every offset is checked before any coefficient is read: a later decreasing offset must
+  // not let an earlier HRDF's range run past the array.
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.coefficient_offset[i + 1] < p.coefficient_offset[i]) return fmt::format("HRDF {}: offsets decrease", i);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint64_t j = p.coefficient_offset[i]; j < p.coefficient_offset[i + 1]; ++j) {
+      const Coefficient& c = p.coefficients[j];
+      if (p.method == Method::ceob) {
+        if (ceob_row(c.index) >= static_cast<std::uint32_t>(p.m1) || ceob_col(c.index) >= static_cast<std::uint32_t>(p.m2))
+          return fmt::format("HRDF {}: coefficient position ({}, {}) outside {}x{}", i, ceob_row(c.index),
+                             ceob_col(c.index), p.m1, p.m2);
+      } else if (c.index >= p.atoms) {
+        return fmt::format("HRDF {}: coefficient index {} >= {}", i, c.index, p.atoms);
+      }
+      if (!std::isfinite(c.value)) return fmt::format("HRDF {}: coefficient {} is not finite", i, j);
+    }
+  }
+  for (std::size_t j = 0; j < p.dictionary.size(); ++j)
+    if (!std::isfinite(p.dictionary[j])) return fmt::format("dictionary value {} is not finite", j);
+  return {};
+}
+
+} // namespace slf

@@ -1,0 +1,231 @@
+#include "slf/cook/encode/codecs/ceob.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "cooker/test_data.h"
+#include "slf/cook/encode/encode_plane.h"
+#include "slf/cook/measure/metrics.h"
+#include "slf/decode/decode.h"
+#include "slf/core/lod.h"
+
+namespace slf::cook {
+namespace {
+
+using testing::as_set;
+using testing::lobe_plane;
+using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+constexpr int kM1 = 16, kM2 = 8;
+
+CodecParams small_params() { return {.k = 4, .t = 8, .epsilon = 0.0, .peak = 4.0}; }
+
+// Stored at the storage scale (codec.h): sqrt(m1) U and sqrt(m2) V with U, V orthogonal.
+TEST(Ceob, TrainedExemplarsAreOrthogonal) {
+  const HrdfPlane p = lobe_plane(48, kM1, kM2, 1);
+  const CodecParams params = small_params();
+  const std::vector<float> dict = train_ceob(as_set(p), params, 7).values;
+  ASSERT_EQ(dict.size(), dictionary_size(Method::ceob, kM1, kM2, params.k));
+  const std::size_t pair = kM1 * kM1 + kM2 * kM2;
+  for (std::uint32_t a = 0; a < params.k; ++a) {
+    const Eigen::Map<const RowMatrix> u(dict.data() + a * pair, kM1, kM1);
+    const Eigen::Map<const RowMatrix> v(dict.data() + a * pair + kM1 * kM1, kM2, kM2);
+    EXPECT_LT((u.cast<double>().transpose() * u.cast<double>() / kM1 - Eigen::MatrixXd::Identity(kM1, kM1)).norm(), 1e-5);
+    EXPECT_LT((v.cast<double>().transpose() * v.cast<double>() / kM2 - Eigen::MatrixXd::Identity(kM2, kM2)).norm(), 1e-5);
+  }
+}
+
+TEST(Ceob, FreeEnergyNeverIncreasesWithinATemperature) {
+  const HrdfPlane p = lobe_plane(24, kM1, kM2, 2);
+  CeobTrace trace;
+  train_ceob(as_set(p), small_params(), 3, &trace, /*record=*/true);
+  ASSERT_GT(trace.free_energy.size(), 8u);
+  int checked = 0;
+  for (std::size_t j = 1; j < trace.free_energy.size(); ++j) {
+    if (trace.level[j] != trace.level[j - 1]) continue; // beta changed: F is a different function
+    EXPECT_LE(trace.free_energy[j], trace.free_energy[j - 1] * (1.0 + 1e-9) + 1e-12)
+        << "step " << j << " at level " << trace.level[j];
+    ++checked;
+  }
+  EXPECT_GT(checked, 8);
+}
+
+TEST(Ceob, TrainingEndsWithBinaryMemberships) {
+  const HrdfPlane p = lobe_plane(32, kM1, kM2, 3);
+  CeobTrace trace;
+  train_ceob(as_set(p), small_params(), 4, &trace);
+  EXPECT_LT(trace.binariness, small_params().membership_tolerance);
+  EXPECT_TRUE(trace.converged);
+  EXPECT_EQ(trace.training_size, 16u); // 50% of 32
+}
+
+TEST(Ceob, ParsevalDroppedEnergyIsTheReconstructionError) {
+  const HrdfPlane p = lobe_plane(30, kM1, kM2, 4);
+  const CodecParams params = small_params();
+  const std::vector<std::uint32_t> zeros(p.n, 0);
+  const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), params, {.round_to_fp16 = false});
+  std::vector<float> rec(p.hrdf_size());
+  for (std::size_t i = 0; i < p.n; ++i) {
+    double total = 0.0, kept = 0.0, error = 0.0;
+    for (float v : p.hrdf(i)) total += static_cast<double>(v) * v;
+    // Stored coefficients are S / sqrt(m1 m2) (the storage scale): each carries m times its square.
+    for (std::uint64_t j = e.coefficient_offset[i]; j < e.coefficient_offset[i + 1]; ++j)
+      kept += static_cast<double>(kM1 * kM2) * e.coefficients[j].value * e.coefficients[j].value;
+    decode_hrdf(e, i, rec);
+    for (std::size_t a = 0; a < rec.size(); ++a) error += std::pow(static_cast<double>(p.hrdf(i)[a]) - rec[a], 2);
+    EXPECT_NEAR(error, total - kept, 1e-4 * total) << "HRDF " << i;
+  }
+}
+
+TEST(Ceob, CoefficientsComeInDescendingMagnitude) {
+  const HrdfPlane p = lobe_plane(20, kM1, kM2, 5);
+  const std::vector<std::uint32_t> zeros(p.n, 0);
+  const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), small_params());
+  for (std::size_t i = 0; i < p.n; ++i) {
+    EXPECT_EQ(e.coefficient_count(i), small_params().t);
+    for (std::uint64_t j = e.coefficient_offset[i] + 1; j < e.coefficient_offset[i + 1]; ++j)
+      EXPECT_GE(std::abs(e.coefficients[j - 1].value), std::abs(e.coefficients[j].value));
+  }
+}
+
+// epsilon is a guarantee at float and at fp16 storage precision (where the rounded exemplars
+// are no longer exactly orthogonal and Parseval alone would under-count the error).
+class CeobEpsilon : public ::testing::TestWithParam<bool> {};
+
+TEST_P(CeobEpsilon, IsRespectedForEveryHrdf) {
+  const bool fp16 = GetParam();
+  const HrdfPlane p = lobe_plane(40, kM1, kM2, 6);
+  const std::vector<std::uint32_t> zeros(p.n, 0);
+  for (double epsilon : {0.0005, 0.002, 0.01, 0.05}) {
+    CodecParams params = small_params();
+    params.epsilon = epsilon;
+    params.t = kM1 * kM2; // no cap: every HRDF must reach the threshold
+    const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), params, {.round_to_fp16 = fp16});
+    std::vector<float> rec(p.hrdf_size());
+    std::size_t total_coefficients = 0;
+    for (std::size_t i = 0; i < p.n; ++i) {
+      decode_hrdf(e, i, rec);
+      double sse = 0.0;
+      for (std::size_t a = 0; a < rec.size(); ++a) sse += std::pow(static_cast<double>(p.hrdf(i)[a]) - rec[a], 2);
+      const double rmse = std::sqrt(sse / static_cast<double>(rec.size()));
+      EXPECT_LE(rmse, epsilon * params.peak * (1.0 + 1e-4)) << "HRDF " << i << " at epsilon " << epsilon;
+      total_coefficients += e.coefficient_count(i);
+    }
+    // A looser threshold must actually save coefficients.
+    EXPECT_LT(total_coefficients, p.n * p.hrdf_size());
+  }
+  // With a cap t, an HRDF either meets epsilon or uses exactly t coefficients.
+  CodecParams capped = small_params();
+  capped.epsilon = 0.002;
+  const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), capped, {.round_to_fp16 = fp16});
+  std::vector<float> rec(p.hrdf_size());
+  for (std::size_t i = 0; i < p.n; ++i) {
+    decode_hrdf(e, i, rec);
+    double sse = 0.0;
+    for (std::size_t a = 0; a < rec.size(); ++a) sse += std::pow(static_cast<double>(p.hrdf(i)[a]) - rec[a], 2);
+    const bool met = std::sqrt(sse / rec.size()) <= capped.epsilon * capped.peak * (1.0 + 1e-4);
+    EXPECT_TRUE(met || e.coefficient_count(i) == capped.t) << "HRDF " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Precision, CeobEpsilon, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? std::string("fp16") : std::string("float"); });
+
+TEST(Ceob, PicksTheSparsestExemplar) {
+  // An HRDF that is exactly 2-sparse in exemplar 1 of a hand-made dictionary (exemplar 0 is a
+  // rotation that spreads it), so the testing phase must choose exemplar 1 with 2 coefficients.
+  const int m1 = 4, m2 = 4;
+  std::vector<float> dict;
+  Eigen::MatrixXd rot = Eigen::MatrixXd::Identity(4, 4);
+  const double c = std::cos(0.7), s = std::sin(0.7);
+  rot.block<2, 2>(0, 0) << c, -s, s, c;
+  rot.block<2, 2>(2, 2) << c, s, -s, c;
+  // At the storage scale (codec.h): sqrt(m1) U and sqrt(m2) V, so coefficients are S / sqrt(m1 m2).
+  for (const Eigen::MatrixXd* u : std::initializer_list<const Eigen::MatrixXd*>{&rot, nullptr}) {
+    const Eigen::MatrixXd m = u ? *u : Eigen::MatrixXd::Identity(4, 4);
+    for (int pass = 0; pass < 2; ++pass) // U then V
+      for (int r = 0; r < 4; ++r)
+        for (int q = 0; q < 4; ++q) dict.push_back(2.0f * static_cast<float>(m(r, q)));
+  }
+  std::vector<float> h(16, 0.0f);
+  h[1 * 4 + 2] = 5.0f;
+  h[3 * 4 + 0] = -2.0f;
+  const CodecParams params{.k = 2, .t = 8, .epsilon = 1e-6, .peak = 5.0};
+  const HrdfCode code = ceob_codec().encode(dict, h, params, m1, m2);
+  EXPECT_EQ(code.exemplar, 1);
+  ASSERT_EQ(code.coefficients.size(), 2u);
+  EXPECT_EQ(code.coefficients[0].index, ceob_index(1, 2));
+  EXPECT_FLOAT_EQ(code.coefficients[0].value, 5.0f / 4.0f);
+}
+
+TEST(Ceob, DeterministicForAnyThreadCount) {
+  const HrdfPlane p = lobe_plane(60, kM1, kM2, 7);
+  std::vector<std::uint32_t> ids(p.n);
+  for (std::size_t i = 0; i < p.n; ++i) ids[i] = static_cast<std::uint32_t>(i % 3);
+  const EncodedPlane one = encode_plane(p, ids, ceob_codec(), small_params(), {.seed = 5, .threads = 1});
+  const EncodedPlane two = encode_plane(p, ids, ceob_codec(), small_params(), {.seed = 5, .threads = 2});
+  EXPECT_EQ(one.dictionary, two.dictionary);
+  EXPECT_EQ(one.coefficients, two.coefficients);
+  EXPECT_EQ(one.exemplar_of, two.exemplar_of);
+  const EncodedPlane other = encode_plane(p, ids, ceob_codec(), small_params(), {.seed = 6, .threads = 2});
+  EXPECT_NE(one.dictionary, other.dictionary);
+}
+
+// Rank-1 HRDFs (an emitter's near-constant field, or any separable one): H_i = c_i a b^T with
+// dense a, b. Exemplars that start from the singular bases of training HRDFs represent them
+// with one coefficient; from random orthogonal starts (measured) training stays at a dense
+// fixed point where the leading coefficient leaves 58 % of the energy.
+TEST(Ceob, RankOneHrdfsNeedOneCoefficient) {
+  HrdfPlane p(40, kM1, kM2);
+  for (std::size_t i = 0; i < p.n; ++i)
+    for (int r = 0; r < kM1; ++r)
+      for (int c = 0; c < kM2; ++c)
+        p.values[(i * kM1 + r) * kM2 + c] =
+            static_cast<float>((1.0 + 0.1 * static_cast<double>(i)) * (2.0 + std::sin(0.3 * r)) * (1.0 + 0.5 * std::cos(0.7 * c)));
+  const std::vector<std::uint32_t> ids(p.n, 0);
+  const EncodedPlane e = encode_plane(p, ids, ceob_codec(), small_params(), {.round_to_fp16 = false});
+  double energy = 0.0;
+  for (float v : p.values) energy += double(v) * v;
+  // Trained with t = 8, the leading coefficient alone (LOD level 3) already holds it all.
+  EXPECT_LT(compare_encoded(p, truncate_to_lod(e, 1), 1.0).sum_squared_error, 1e-8 * energy);
+}
+
+TEST(Ceob, AllBlackClusterEncodesToNothing) {
+  const HrdfPlane p(8, kM1, kM2);
+  const std::vector<std::uint32_t> zeros(p.n, 0);
+  const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), small_params());
+  EXPECT_EQ(e.coefficients.size(), 0u);
+  EXPECT_EQ(compare_encoded(p, e, 1.0).sum_squared_error, 0.0);
+}
+
+TEST(Ceob, RejectsBadParametersByName) {
+  const auto message = [](CodecParams p) {
+    try {
+      ceob_codec().check(p, kM1, kM2);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CodecParams p = small_params();
+  p.t = 0;
+  EXPECT_NE(message(p).find("t = 0"), std::string::npos);
+  p.t = kM1 * kM2 + 1;
+  EXPECT_NE(message(p).find("t = 129"), std::string::npos);
+  p = small_params();
+  p.k = 0;
+  EXPECT_NE(message(p).find("k = 0"), std::string::npos);
+  p = small_params();
+  p.epsilon = -1;
+  EXPECT_NE(message(p).find("epsilon"), std::string::npos);
+  p = small_params();
+  p.train_fraction = 0;
+  EXPECT_NE(message(p).find("fraction"), std::string::npos);
+  EXPECT_EQ(message(small_params()), "");
+}
+
+} // namespace
+} // namespace slf::cook
