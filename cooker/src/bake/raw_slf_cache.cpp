@@ -7,13 +7,14 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <random>
 #include <span>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
 
 #include <xxhash.h>
+
+#include "slf/cook/write/staged_file.h"
 
 namespace slf::cook {
 namespace {
@@ -203,24 +204,12 @@ void store_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key, 
 
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  const std::filesystem::path final_path = raw_slf_cache_path(dir, key);
-  // A unique temporary name in the same directory (rename is atomic only within a file system).
-  std::random_device rd;
-  const std::filesystem::path tmp =
-      dir / (key.hex() + ".tmp." + std::to_string((static_cast<std::uint64_t>(rd()) << 32) ^ rd()));
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
-    f.close();
-    if (!f) {
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error("store_raw_slf: cannot write '" + tmp.string() + "'");
-    }
-  }
-  std::filesystem::rename(tmp, final_path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("store_raw_slf: cannot rename into '" + final_path.string() + "'");
+  // Staged like every output (unique temporary, fsync, rename): concurrent cooks of the same
+  // object never see a half entry, and the last complete one wins.
+  try {
+    write_file_atomically(raw_slf_cache_path(dir, key), std::as_bytes(std::span(out)));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("store_raw_slf: ") + e.what());
   }
 }
 

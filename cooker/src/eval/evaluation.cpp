@@ -12,6 +12,8 @@
 #include "slf/cook/encode/codec_registry.h"
 #include "slf/cook/cluster/kmeans.h"
 
+#include "slf/cook/write/staged_file.h"
+
 namespace slf::cook {
 
 CodecParams sweep_params(Method method, std::uint32_t coefficients, const SweepConfig& config, double peak) {
@@ -76,31 +78,13 @@ std::vector<SweepRow> run_sweep(const HrdfPlane& plane, double peak, const std::
 }
 
 void write_sweep_csv(const std::filesystem::path& path, const std::vector<SweepRow>& rows) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", tmp.string()));
-    out << "roughness,method,coefficients,psnr_eq5,psnr,bytes\n";
-    for (const SweepRow& r : rows) {
-      const std::string roughness = r.roughness < 0.0 ? std::string() : fmt::format("{:g}", r.roughness);
-      out << fmt::format("{},{},{},{:.4f},{:.4f},{}\n", roughness, method_name(r.method), r.coefficients,
-                         r.metrics.psnr_eq5, r.metrics.psnr, r.bytes);
-    }
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw std::runtime_error(fmt::format("{}: write failed", tmp.string()));
-    }
+  std::string csv = "roughness,method,coefficients,psnr_eq5,psnr,bytes\n";
+  for (const SweepRow& r : rows) {
+    const std::string roughness = r.roughness < 0.0 ? std::string() : fmt::format("{:g}", r.roughness);
+    csv += fmt::format("{},{},{},{:.4f},{:.4f},{}\n", roughness, method_name(r.method), r.coefficients,
+                       r.metrics.psnr_eq5, r.metrics.psnr, r.bytes);
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("{}: cannot replace: {}", path.string(), ec.message()));
-  }
+  write_file_atomically(path, std::as_bytes(std::span(csv))); // staged: an old CSV survives a failure
 }
 
 std::string format_sweep_table(const std::vector<SweepRow>& rows) {

@@ -32,6 +32,8 @@
 
 #include "slf/math/ycbcr.h"
 
+#include "slf/cook/write/staged_file.h"
+
 namespace slf::cook {
 namespace {
 
@@ -375,12 +377,10 @@ void write_npy_plane(const std::filesystem::path& path, const HrdfPlane& plane) 
   if (plane.values.size() != plane.n * plane.hrdf_size())
     fail(path, fmt::format("plane holds {} values, expected {} x {} x {}", plane.values.size(), plane.n, plane.m1,
                            plane.m2));
-  // Write next to the target and rename, so a failed write never leaves a half file behind.
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
+  // Staged (write/staged_file.h): a failed write never leaves a half file behind.
+  write_file_atomically(path, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail(path, fmt::format("cannot create {}: {}", tmp.string(), std::strerror(errno)));
+    if (!out) fail(path, fmt::format("cannot open the temporary {}: {}", tmp.string(), std::strerror(errno)));
     const std::string header = npy_header_f4(plane);
     out.write(header.data(), static_cast<std::streamsize>(header.size()));
     std::vector<unsigned char> bytes;
@@ -394,19 +394,8 @@ void write_npy_plane(const std::filesystem::path& path, const HrdfPlane& plane) 
       out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     }
     out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      fail(path, "write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    fail(path, fmt::format("cannot rename {} into place: {}", tmp.string(), ec.message()));
-  }
+    if (!out) fail(path, "write failed");
+  });
 }
 
 } // namespace slf::cook

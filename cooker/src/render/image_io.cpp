@@ -15,28 +15,12 @@
 #include <stb_image_write.h>
 #include <tinyexr.h>
 
+#include "slf/cook/write/staged_file.h"
+
 namespace slf::cook {
 namespace {
 
-std::filesystem::path temporary_beside(const std::filesystem::path& path) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  return tmp;
-}
-
-void replace(const std::filesystem::path& tmp, const std::filesystem::path& path) {
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("{}: cannot replace: {}", path.string(), ec.message()));
-  }
-}
-
-[[noreturn]] void fail_write(const std::filesystem::path& tmp, const std::filesystem::path& path, const std::string& why) {
-  std::error_code ignored;
-  std::filesystem::remove(tmp, ignored);
+[[noreturn]] void fail_write(const std::filesystem::path& path, const std::string& why) {
   throw std::runtime_error(fmt::format("{}: {}", path.string(), why));
 }
 
@@ -47,13 +31,13 @@ float srgb_encode(float linear) {
 
 void write_pfm(const std::filesystem::path& tmp, const std::filesystem::path& path, const RgbImage& image) {
   std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (!out) fail_write(tmp, path, "cannot open for writing");
+  if (!out) fail_write(path, "cannot open for writing");
   // PFM: "PF", size, scale (negative = little-endian), then rows bottom to top.
   out << "PF\n" << image.width << " " << image.height << "\n-1.0\n";
   for (int y = image.height - 1; y >= 0; --y)
     for (int x = 0; x < image.width; ++x) out.write(reinterpret_cast<const char*>(&image.at(x, y)), sizeof(glm::vec3));
   out.flush();
-  if (!out) fail_write(tmp, path, "write failed");
+  if (!out) fail_write(path, "write failed");
 }
 
 void write_png(const std::filesystem::path& tmp, const std::filesystem::path& path, const RgbImage& image, float exposure) {
@@ -64,7 +48,7 @@ void write_png(const std::filesystem::path& tmp, const std::filesystem::path& pa
       bytes[i * 3 + static_cast<std::size_t>(c)] =
           static_cast<std::uint8_t>(std::lround(255.0f * srgb_encode(image.pixels[i][c] * scale)));
   if (!stbi_write_png(tmp.c_str(), image.width, image.height, 3, bytes.data(), image.width * 3))
-    fail_write(tmp, path, "PNG encoding or writing failed");
+    fail_write(path, "PNG encoding or writing failed");
 }
 
 void write_exr(const std::filesystem::path& tmp, const std::filesystem::path& path, const RgbImage& image) {
@@ -74,7 +58,7 @@ void write_exr(const std::filesystem::path& tmp, const std::filesystem::path& pa
   if (rc != TINYEXR_SUCCESS) {
     const std::string why = err ? err : "unknown tinyexr error";
     if (err) FreeEXRErrorMessage(err);
-    fail_write(tmp, path, "EXR writing failed: " + why);
+    fail_write(path, "EXR writing failed: " + why);
   }
 }
 
@@ -94,13 +78,14 @@ void write_image(const std::filesystem::path& path, const RgbImage& image, Image
       image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
     throw std::runtime_error(fmt::format("{}: image of {}x{} holds {} pixels", path.string(), image.width, image.height,
                                          image.pixels.size()));
-  const std::filesystem::path tmp = temporary_beside(path);
-  switch (format) {
-  case ImageFormat::pfm: write_pfm(tmp, path, image); break;
-  case ImageFormat::png: write_png(tmp, path, image, exposure); break;
-  case ImageFormat::exr: write_exr(tmp, path, image); break;
-  }
-  replace(tmp, path);
+  // Staged: a unique temporary beside the target, fsync'd and renamed only once complete.
+  write_file_atomically(path, [&](const std::filesystem::path& tmp) {
+    switch (format) {
+    case ImageFormat::pfm: write_pfm(tmp, path, image); break;
+    case ImageFormat::png: write_png(tmp, path, image, exposure); break;
+    case ImageFormat::exr: write_exr(tmp, path, image); break;
+    }
+  });
 }
 
 RgbImage read_pfm(const std::filesystem::path& path) {

@@ -10,6 +10,7 @@
 
 #include "slf/cook/encode/encode_object.h"
 #include "cooker/test_data.h"
+#include "staged_files.h"
 
 namespace slf::cook {
 namespace {
@@ -89,7 +90,7 @@ TEST(Evaluation, CsvHasTheDocumentedColumnsAndReplacesAtomically) {
   write_sweep_csv(path, {row, blank});
   EXPECT_EQ(read(path), "roughness,method,coefficients,psnr_eq5,psnr,bytes\n0.05,cpca,16,41.2500,50.5000,1234\n"
                         ",cpca,16,41.2500,50.5000,1234\n");
-  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  EXPECT_FALSE(slf::testing::holds_staged_temporaries(path.parent_path()));
   // Writing into a missing directory fails with the path, and leaves nothing behind.
   const auto bad = scratch("missing") / "dir" / "rows.csv";
   try {

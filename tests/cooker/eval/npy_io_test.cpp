@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "slf/math/ycbcr.h"
+#include "staged_files.h"
 
 namespace slf::cook {
 namespace {
@@ -95,7 +96,7 @@ TEST_F(NpyTest, RoundTripsAPlane) {
   write_npy_plane(path, plane);
   // numpy's layout: version 1.0, data 64-byte aligned, nothing after the data.
   EXPECT_EQ(fs::file_size(path) % 64, (plane.values.size() * 4) % 64);
-  EXPECT_FALSE(fs::exists(file("plane.npy.tmp")));
+  EXPECT_FALSE(slf::testing::holds_staged_temporaries(path.parent_path()));
   const NpyHrdfs got = read_npy_hrdfs(path, 7.5f);
   EXPECT_EQ(got.planes, 1);
   EXPECT_EQ(got.slf.n, 3u);

@@ -10,6 +10,7 @@
 #include "slf/cook/trace/embree_scene.h"
 #include "slf/cook/trace/lights.h"
 #include "slf/cook/render/image_io.h"
+#include "staged_files.h"
 
 namespace slf::cook {
 namespace {
@@ -117,7 +118,7 @@ TEST(ImageIo, FailedWriteLeavesExistingFileAndNoTemporary) {
   EXPECT_THROW(write_image(path, bad, ImageFormat::pfm), std::runtime_error);
   EXPECT_EQ(std::filesystem::file_size(path), before);
   EXPECT_THROW(write_image(scratch("missing") / "dir" / "x.pfm", img, ImageFormat::pfm), std::runtime_error);
-  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  EXPECT_FALSE(slf::testing::holds_staged_temporaries(path.parent_path()));
 }
 
 TEST(ImageIo, ReadPfmRejectsTruncatedAndMalformedFiles) {

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 
@@ -17,6 +18,11 @@ public:
   // Writes `bytes` to a new temporary file in target's folder (mode 0644). Throws
   // std::runtime_error "<target>: <what>: <system error>" on failure, leaving nothing behind.
   StagedFile(std::filesystem::path target, std::span<const std::byte> bytes);
+  // For writers that stream or that only write to a path (tinyexr, stb_image_write, a large
+  // .npy): `write` gets the temporary's path, writes the whole file there and throws on
+  // failure; the file is then fsync'd. Any exception removes the temporary and propagates.
+  using WriteTemporary = std::function<void(const std::filesystem::path& temporary)>;
+  StagedFile(std::filesystem::path target, const WriteTemporary& write);
   ~StagedFile(); // removes the temporary unless committed
   StagedFile(StagedFile&& other) noexcept;
   StagedFile& operator=(StagedFile&&) = delete;
@@ -33,7 +39,9 @@ private:
   std::string temp_; // empty once committed or moved from
 };
 
-// StagedFile(target, bytes).commit().
+// StagedFile(target, bytes).commit(), and the same for a writer: the one atomic write path of
+// every file the tools write (outputs, reports, depfiles, caches).
 void write_file_atomically(const std::filesystem::path& target, std::span<const std::byte> bytes);
+void write_file_atomically(const std::filesystem::path& target, const StagedFile::WriteTemporary& write);
 
 } // namespace slf::cook
