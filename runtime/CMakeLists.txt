@@ -15,6 +15,7 @@ add_library(slf_runtime
   src/core/hrdf_plane.cpp
   src/core/raw_slf.cpp
   src/core/encoded_plane.cpp
+  src/core/method.cpp
   src/core/lod.cpp
   src/math/concentric_map.cpp
   src/math/tangent_frame.cpp

@@ -7,6 +7,7 @@ include(GoogleTest)
 add_executable(slf_runtime_tests
   runtime/core/encoded_plane_test.cpp
   runtime/core/lod_test.cpp
+  runtime/core/method_test.cpp
   runtime/math/concentric_map_test.cpp
   runtime/math/tangent_frame_test.cpp
   runtime/math/ycbcr_test.cpp

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
   app.add_option("scene", scene, "Scene (.gltf or .glb)")->required();
   app.add_option("-o,--output", out, "Output folder: <scene>.slf and <scene>.gltf (or .glb)");
   app.add_option("--config", config, "JSON config (docs/cook.md); flags override it");
-  app.add_option("--method", methods, "ceob, cpca, sh, ksvd; several cook one asset each")->delimiter(',');
+  app.add_option("--method", methods, fmt::format("{}; several cook one asset each", method_names()))->delimiter(',');
   app.add_option("--clusters", clusters, "tau: clusters per plane")->check(CLI::Range(std::size_t{1}, kMaxClusters));
   app.add_option("--exemplars", exemplars, "k: CEOB exemplar pairs, K-SVD atoms")->check(CLI::Range(1u, kMaxExemplars));
   app.add_option("--sparsity", sparsity, "t per plane Y,Cb,Cr")->delimiter(',')->expected(3)->check(CLI::Range(1u, kMaxSparsity));
@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
       for (const std::string& m : methods) {
         const Codec* c = find_codec(m);
         if (!c) throw CookError(CookErrorKind::invalid_arguments, "command line", "--method",
-                                fmt::format("unknown method '{}' (ceob, cpca, sh, ksvd)", m));
+                                fmt::format("unknown method '{}' ({})", m, method_names()));
         s.methods.push_back(c->method());
       }
     }

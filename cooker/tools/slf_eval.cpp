@@ -56,7 +56,7 @@ std::vector<Method> parse_methods(const std::vector<std::string>& names) {
   std::vector<Method> out;
   for (const std::string& n : names) {
     const Codec* c = find_codec(n);
-    if (!c) throw CLI::ValidationError("--methods", fmt::format("unknown method '{}' (ceob, cpca, ksvd, sh)", n));
+    if (!c) throw CLI::ValidationError("--methods", fmt::format("unknown method '{}' ({})", n, method_names()));
     out.push_back(c->method());
   }
   return out;
@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
   std::string synthetic, input, csv;
   std::optional<double> peak;
   SweepConfig config;
-  std::vector<std::string> methods{"ceob", "cpca", "ksvd", "sh"};
+  std::vector<std::string> methods;
+  for (Method m : all_methods()) methods.emplace_back(method_name(m));
   std::vector<double> roughness{0.5, 0.05, 0.005};
   Fig4Params fig4;
   bool object_report = false, quiet = false, no_fp16 = false;

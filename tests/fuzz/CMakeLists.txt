@@ -8,6 +8,7 @@ set(SLF_FUZZ_SOURCES
   ${PROJECT_SOURCE_DIR}/runtime/src/format/slf_format.cpp
   ${PROJECT_SOURCE_DIR}/runtime/src/format/slf_reader.cpp
   ${PROJECT_SOURCE_DIR}/runtime/src/core/encoded_plane.cpp
+  ${PROJECT_SOURCE_DIR}/runtime/src/core/method.cpp
   ${PROJECT_SOURCE_DIR}/runtime/src/math/sh_basis.cpp
   ${PROJECT_SOURCE_DIR}/runtime/src/math/concentric_map.cpp
   ${PROJECT_SOURCE_DIR}/runtime/src/decode/decode.cpp

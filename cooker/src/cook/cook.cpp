@@ -74,20 +74,13 @@ ObjectEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o,
   // get as many clusters as they have HRDFs (the cook warns).
   p.clusters = std::min(o.clusters, n);
   p.options = {.seed = s.seed, .threads = s.threads, .round_to_fp16 = true};
+  const Codec& codec = codec_for(method);
   for (int plane = 0; plane < 3; ++plane) {
     CodecParams& c = p.planes[plane].codec;
-    // t: as set; by default the paper's, except that K-SVD's t follows a k the user set
-    // (`--exemplars 4` alone must not ask K-SVD for 32 coefficients of 4 atoms).
-    const std::uint32_t default_t = method == Method::ksvd && o.exemplars
-                                        ? std::min(kDefaultSparsity[plane], *o.exemplars)
-                                        : kDefaultSparsity[plane];
-    c.t = o.sparsity ? (*o.sparsity)[plane] : default_t;
-    c.epsilon = method == Method::ceob ? o.epsilon : 0.0;
-    // k: CEOB exemplar pairs, CPCA components (= t, coefficients per HRDF), K-SVD atoms.
-    c.k = method == Method::cpca   ? c.t
-          : o.exemplars            ? *o.exemplars
-          : method == Method::ksvd ? std::max(kDefaultKsvdAtoms, 2 * c.t)
-                                   : kDefaultCeobExemplars;
+    c = codec.resolve({.t = o.sparsity ? std::optional((*o.sparsity)[plane]) : std::nullopt,
+                       .k = o.exemplars,
+                       .default_t = kDefaultSparsity[plane],
+                       .epsilon = o.epsilon});
     c.storage_fp16 = true;
     p.planes[plane].subsample_2x = plane > 0 && s.chroma_subsample;
   }
@@ -361,7 +354,7 @@ private:
       enc.clusters = j.params.clusters;
       for (int p = 0; p < 3; ++p) enc.k[p] = j.params.planes[p].codec.k;
       for (int p = 0; p < 3; ++p) enc.sparsity[p] = j.params.planes[p].codec.t;
-      enc.epsilon = method == Method::ceob ? w.settings.epsilon : 0.0;
+      enc.epsilon = j.params.planes[0].codec.epsilon; // as the method took it (Codec::resolve)
       enc.raw_bytes = raw_bytes_fp16(w.raw);
 
       SlfObject object;

@@ -157,7 +157,7 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
       const std::string where = m->is_array() ? fmt::format("method[{}]", i) : "method";
       if (!names[i].is_string()) r.fail(where, fmt::format("must be a method name, not {}", names[i].dump()));
       const Codec* c = find_codec(names[i].get<std::string>());
-      if (!c) r.fail(where, fmt::format("unknown method '{}' (ceob, cpca, sh, ksvd)", names[i].get<std::string>()));
+      if (!c) r.fail(where, fmt::format("unknown method '{}' ({})", names[i].get<std::string>(), method_names()));
       if (std::find(s.methods.begin(), s.methods.end(), c->method()) != s.methods.end())
         r.fail(where, fmt::format("method '{}' is listed twice", names[i].get<std::string>()));
       s.methods.push_back(c->method());

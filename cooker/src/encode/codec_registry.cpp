@@ -1,6 +1,9 @@
 #include "slf/cook/encode/codec_registry.h"
 
 #include <array>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 #include "slf/cook/encode/codecs/ceob.h"
 #include "slf/cook/encode/codecs/cpca.h"
@@ -32,6 +35,17 @@ const Codec* find_codec(std::string_view name) {
   for (const Codec* c : table())
     if (c->name() == name) return c;
   return nullptr;
+}
+
+std::vector<Method> all_methods() {
+  std::vector<Method> out;
+  for (const Codec* c : table()) out.push_back(c->method());
+  return out;
+}
+
+const Codec& codec_named(std::string_view name) {
+  if (const Codec* c = find_codec(name)) return *c;
+  throw std::invalid_argument(fmt::format("unknown method '{}' ({})", name, method_names()));
 }
 
 } // namespace slf::cook

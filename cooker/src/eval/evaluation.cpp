@@ -17,30 +17,15 @@
 namespace slf::cook {
 
 CodecParams sweep_params(Method method, std::uint32_t coefficients, const SweepConfig& config, double peak) {
-  CodecParams p;
+  // The sweep's "coefficients" are each method's t (Codec::resolve: CPCA's k = t); its k is
+  // the exemplar count for a method with exemplars, else the dictionary's atoms (Figure 4:
+  // 16 exemplar pairs, 64 K-SVD atoms).
+  const Codec& codec = codec_for(method);
+  const std::uint32_t k = method_traits(method).has_exemplars ? config.exemplars : config.atoms;
+  CodecParams p = codec.resolve({.t = coefficients, .k = k, .default_t = coefficients, .epsilon = config.epsilon});
   p.peak = peak;
-  p.epsilon = method == Method::ceob ? config.epsilon : 0.0;
   p.train_fraction = config.train_fraction;
   p.ksvd_iterations = config.ksvd_iterations;
-  switch (method) {
-  case Method::ceob:
-    p.k = config.exemplars;
-    p.t = coefficients;
-    break;
-  case Method::cpca:
-    p.k = coefficients;
-    break;
-  case Method::ksvd:
-    p.k = config.atoms;
-    p.t = coefficients;
-    if (coefficients > config.atoms)
-      throw std::invalid_argument(
-          fmt::format("K-SVD: {} coefficients exceed the dictionary's {} atoms (--atoms)", coefficients, config.atoms));
-    break;
-  case Method::sh:
-    p.t = coefficients;
-    break;
-  }
   return p;
 }
 

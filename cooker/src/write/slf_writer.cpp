@@ -60,35 +60,16 @@ PlaneSections encode_plane_sections(const SlfPlane& sp, const std::string& where
   const EncodedPlane& e = sp.encoded;
   if (const std::string problem = validate(e); !problem.empty())
     throw std::invalid_argument(fmt::format("{}: {}", where, problem));
-  if (e.clusters() > UINT32_MAX) throw std::invalid_argument(fmt::format("{}: more than 2^32 - 1 clusters", where));
   const std::size_t n = e.n();
-  std::uint32_t layers = 0;
-  bool uniform = true, implicit = true;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t c = e.coefficient_count(i);
-    if (c > UINT32_MAX) throw std::invalid_argument(fmt::format("{}: HRDF {} has over 2^32 coefficients", where, i));
-    layers = std::max(layers, static_cast<std::uint32_t>(c));
-    for (std::size_t r = 0; r < c; ++r)
-      if (e.coefficients[e.coefficient_offset[i] + r].index != r) implicit = false;
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    if (e.coefficient_count(i) != layers) uniform = false;
+  std::optional<PlaneInfo> shape = plane_shape(e);
+  if (!shape) throw std::invalid_argument(fmt::format("{}: more than 2^32 - 1 clusters or coefficients per HRDF", where));
   check_not_nan(sp.params.epsilon, where, "epsilon");
   check_not_nan(sp.metrics.psnr_eq5, where, "PSNR (Eq. 5)");
   check_not_nan(sp.metrics.psnr, where, "PSNR");
   check_not_nan(sp.metrics.rmse, where, "RMSE");
 
-  PlaneInfo info;
-  info.method = static_cast<std::uint8_t>(e.method);
-  info.subsample = static_cast<std::uint8_t>(e.subsample);
-  info.flags = static_cast<std::uint8_t>((uniform ? kPlaneUniformCounts : 0) | (implicit ? kPlaneImplicitIndices : 0));
-  info.m1 = static_cast<std::uint16_t>(e.m1);
-  info.m2 = static_cast<std::uint16_t>(e.m2);
-  info.atoms = e.atoms;
-  info.clusters = static_cast<std::uint32_t>(e.clusters());
-  info.n = n;
-  info.coefficient_total = e.coefficients.size();
-  info.layers = layers;
+  PlaneInfo info = *shape;
+  const std::uint32_t layers = info.layers;
   info.tau = sp.params.tau;
   info.k = sp.params.k;
   info.t = sp.params.t;
@@ -107,11 +88,9 @@ PlaneSections encode_plane_sections(const SlfPlane& sp, const std::string& where
 
   // Rank-major order: layer r holds coefficient r of every HRDF that has more than r, in HRDF
   // order. order[s] = position in e.coefficients of stream coefficient s.
-  std::vector<std::uint64_t> layer_size(layers, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t r = 0; r < e.coefficient_count(i); ++r) ++layer_size[r];
-  std::vector<std::uint64_t> starts(std::size_t{layers} + 1, 0);
-  for (std::size_t r = 0; r < layers; ++r) starts[r + 1] = starts[r] + layer_size[r];
+  std::vector<std::uint32_t> counts(n);
+  for (std::size_t i = 0; i < n; ++i) counts[i] = static_cast<std::uint32_t>(e.coefficient_count(i));
+  const std::vector<std::uint64_t> starts = layer_starts(counts, layers);
   s.lod.resize(starts.size() * 8);
   for (std::size_t r = 0; r < starts.size(); ++r) put(s.lod, r * 8, starts[r]);
   std::vector<std::size_t> order(e.coefficients.size());
@@ -126,7 +105,7 @@ PlaneSections encode_plane_sections(const SlfPlane& sp, const std::string& where
   if (s.layout.has_exemplars)
     s.exemplars = packed(n, s.layout.exemplar_bits, [&](std::size_t i) { return std::uint32_t{e.exemplar_of[i]}; });
   if (s.layout.has_counts)
-    s.counts = packed(n, s.layout.count_bits, [&](std::size_t i) { return static_cast<std::uint32_t>(e.coefficient_count(i)); });
+    s.counts = packed(n, s.layout.count_bits, [&](std::size_t i) { return counts[i]; });
   s.dictionary.resize(e.dictionary.size() * 2);
   for (std::size_t j = 0; j < e.dictionary.size(); ++j) put(s.dictionary, 2 * j, half_of(e.dictionary[j], where, "dictionary value", j));
   s.values.resize(order.size() * 2);

@@ -4,30 +4,15 @@
 
 #include <fmt/format.h>
 
-#include "slf/math/sh_basis.h"
 
 namespace slf {
 
 std::string_view method_name(Method m) {
-  switch (m) {
-  case Method::ceob: return "ceob";
-  case Method::cpca: return "cpca";
-  case Method::sh: return "sh";
-  case Method::ksvd: return "ksvd";
-  }
-  return "unknown";
+  return static_cast<int>(m) < kMethodCount ? method_traits(m).name : std::string_view("unknown");
 }
 
 std::size_t dictionary_size(Method method, int m1, int m2, std::uint32_t atoms) {
-  const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
-  switch (method) {
-  case Method::ceob:
-    return atoms * (static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2);
-  case Method::cpca: return m + m * atoms;
-  case Method::ksvd: return m * atoms;
-  case Method::sh: return 0;
-  }
-  return 0;
+  return method_traits(method).dictionary_floats(m1, m2, atoms);
 }
 
 std::string validate(const EncodedPlane& p) {
@@ -35,10 +20,10 @@ std::string validate(const EncodedPlane& p) {
   if (p.m1 <= 0 || p.m2 <= 0 || p.m1 > 4096 || p.m2 > 4096)
     return fmt::format("angular resolution {}x{} out of range", p.m1, p.m2);
   if (p.subsample != 1 && p.subsample != 2) return fmt::format("subsample {} is not 1 or 2", p.subsample);
+  const MethodTraits& traits = method_traits(p.method);
   if (p.atoms == 0) return "atom count is 0";
-  if (p.method == Method::sh && p.atoms > static_cast<std::uint32_t>((kShMaxBand + 1) * (kShMaxBand + 1)))
-    return fmt::format("SH basis functions {} exceed {} (bands 0..{})", p.atoms, (kShMaxBand + 1) * (kShMaxBand + 1),
-                       kShMaxBand);
+  if (p.atoms > traits.max_atoms)
+    return fmt::format("{} atoms exceed the {} that {} allows", p.atoms, traits.max_atoms, traits.display_name);
   const std::size_t n = p.n();
   const std::size_t clusters = p.clusters();
   if (clusters == 0) return "no clusters";
@@ -52,7 +37,7 @@ std::string validate(const EncodedPlane& p) {
   }
   for (std::size_t i = 0; i < n; ++i)
     if (p.cluster_of[i] >= clusters) return fmt::format("HRDF {}: cluster {} >= {}", i, p.cluster_of[i], clusters);
-  if (p.method == Method::ceob) {
+  if (traits.has_exemplars) {
     if (p.exemplar_of.size() != n) return "exemplar ids: one per HRDF expected";
     for (std::size_t i = 0; i < n; ++i)
       if (p.exemplar_of[i] >= p.atoms) return fmt::format("HRDF {}: exemplar {} >= {}", i, p.exemplar_of[i], p.atoms);
@@ -69,7 +54,7 @@ std::string validate(const EncodedPlane& p) {
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint64_t j = p.coefficient_offset[i]; j < p.coefficient_offset[i + 1]; ++j) {
       const Coefficient& c = p.coefficients[j];
-      if (p.method == Method::ceob) {
+      if (traits.index == IndexScheme::position) {
         if (ceob_row(c.index) >= static_cast<std::uint32_t>(p.m1) || ceob_col(c.index) >= static_cast<std::uint32_t>(p.m2))
           return fmt::format("HRDF {}: coefficient position ({}, {}) outside {}x{}", i, ceob_row(c.index),
                              ceob_col(c.index), p.m1, p.m2);

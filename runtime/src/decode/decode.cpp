@@ -2,7 +2,6 @@
 
 #include <vector>
 
-#include "method_decoders.h"
 
 namespace slf {
 
@@ -10,24 +9,11 @@ float decode_sample(const EncodedPlane& p, std::size_t i, int xi1, int xi2) {
   // Subsampled planes: nearest encoded cell (each covers s x s full-resolution cells).
   xi1 /= p.subsample;
   xi2 /= p.subsample;
-  switch (p.method) {
-  case Method::ceob: return detail::ceob_decode_sample(p, i, xi1, xi2);
-  case Method::cpca: return detail::cpca_decode_sample(p, i, xi1, xi2);
-  case Method::sh: return detail::sh_decode_sample(p, i, xi1, xi2);
-  case Method::ksvd: return detail::ksvd_decode_sample(p, i, xi1, xi2);
-  }
-  return 0.0f;
+  return method_traits(p.method).decode_sample(p, i, xi1, xi2);
 }
 
 void decode_hrdf(const EncodedPlane& p, std::size_t i, std::span<float> out) {
-  const auto decode_encoded = [&](std::span<float> dst) {
-    switch (p.method) {
-    case Method::ceob: detail::ceob_decode_hrdf(p, i, dst); break;
-    case Method::cpca: detail::cpca_decode_hrdf(p, i, dst); break;
-    case Method::sh: detail::sh_decode_hrdf(p, i, dst); break;
-    case Method::ksvd: detail::ksvd_decode_hrdf(p, i, dst); break;
-    }
-  };
+  const auto decode_encoded = [&](std::span<float> dst) { method_traits(p.method).decode_hrdf(p, i, dst); };
   if (p.subsample == 1) {
     decode_encoded(out);
     return;

@@ -1,4 +1,5 @@
-// Per-method halves of decode.h, one file each; decode.cpp dispatches. Cells here are in the
+// Per-method halves of decode.h, one file each; the method table (core/method.cpp) names them
+// and decode.cpp dispatches through it. Cells here are in the
 // encoded resolution (plane.m1 x plane.m2).
 #pragma once
 

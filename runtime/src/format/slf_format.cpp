@@ -1,7 +1,10 @@
 // The record codecs, checksums, bit packing and size rules of slf_format.h.
 #include "slf/format/slf_format.h"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <stdexcept>
 
 #include <glm/gtc/packing.hpp>
 // The state is on the stack (no allocation), which needs the static-linking declarations.
@@ -242,14 +245,15 @@ float half_value(std::uint16_t bits) { return glm::unpackHalf1x16(bits); }
 std::optional<PlaneLayout> plane_layout(const PlaneInfo& p) {
   if (p.method >= kMethodCount || p.m1 == 0 || p.m2 == 0 || p.m1 > 4096 || p.m2 > 4096) return std::nullopt;
   const auto method = static_cast<Method>(p.method);
+  const MethodTraits& traits = method_traits(method);
   PlaneLayout l;
   l.cluster_bits = bits_for(p.clusters);
-  l.has_exemplars = method == Method::ceob;
+  l.has_exemplars = traits.has_exemplars;
   l.exemplar_bits = l.has_exemplars ? bits_for(p.atoms) : 0;
   l.has_counts = (p.flags & kPlaneUniformCounts) == 0;
   l.count_bits = l.has_counts ? bits_for(std::uint64_t{p.layers} + 1) : 0;
   l.has_indices = (p.flags & kPlaneImplicitIndices) == 0;
-  if (method == Method::ceob) {
+  if (traits.index == IndexScheme::position) {
     l.row_bits = bits_for(p.m1);
     l.col_bits = bits_for(p.m2);
     l.index_bits = l.row_bits + l.col_bits;
@@ -277,6 +281,59 @@ std::optional<PlaneLayout> plane_layout(const PlaneInfo& p) {
     return std::nullopt;
   if (__builtin_mul_overflow(p.coefficient_total, 2u, &l.values)) return std::nullopt;
   return l;
+}
+
+std::uint64_t payload_bytes(const PlaneLayout& l) {
+  return l.cluster_map + l.exemplars + l.counts + l.lod_table + l.dictionary + l.values + l.indices;
+}
+
+std::optional<PlaneInfo> plane_shape(const EncodedPlane& e) {
+  if (e.clusters() > UINT32_MAX) return std::nullopt;
+  std::uint32_t layers = 0;
+  bool implicit = true;
+  for (std::size_t i = 0; i < e.n(); ++i) {
+    const std::size_t c = e.coefficient_count(i);
+    if (c > UINT32_MAX) return std::nullopt;
+    layers = std::max(layers, static_cast<std::uint32_t>(c));
+    for (std::size_t r = 0; r < c && implicit; ++r)
+      if (e.coefficients[e.coefficient_offset[i] + r].index != r) implicit = false;
+  }
+  bool uniform = true;
+  for (std::size_t i = 0; i < e.n() && uniform; ++i) uniform = e.coefficient_count(i) == layers;
+  PlaneInfo info;
+  info.method = static_cast<std::uint8_t>(e.method);
+  info.subsample = static_cast<std::uint8_t>(e.subsample);
+  info.flags = static_cast<std::uint8_t>((uniform ? kPlaneUniformCounts : 0) | (implicit ? kPlaneImplicitIndices : 0));
+  info.m1 = static_cast<std::uint16_t>(e.m1);
+  info.m2 = static_cast<std::uint16_t>(e.m2);
+  info.atoms = e.atoms;
+  info.clusters = static_cast<std::uint32_t>(e.clusters());
+  info.n = e.n();
+  info.coefficient_total = e.coefficients.size();
+  info.layers = layers;
+  return info;
+}
+
+std::vector<std::uint64_t> layer_starts(std::span<const std::uint32_t> counts, std::uint32_t layers) {
+  // with_count[c]: HRDFs with exactly c coefficients; layer r holds those with more than r.
+  std::vector<std::uint64_t> with_count(std::size_t{layers} + 1, 0);
+  for (std::uint32_t c : counts) ++with_count[c];
+  std::vector<std::uint64_t> size(layers, 0);
+  std::uint64_t above = 0;
+  for (std::size_t r = layers; r-- > 0;) {
+    above += with_count[r + 1];
+    size[r] = above;
+  }
+  std::vector<std::uint64_t> starts(std::size_t{layers} + 1, 0);
+  for (std::size_t r = 0; r < layers; ++r) starts[r + 1] = starts[r] + size[r];
+  return starts;
+}
+
+std::uint64_t stored_bytes(const EncodedPlane& plane) {
+  const std::optional<PlaneInfo> info = plane_shape(plane);
+  const std::optional<PlaneLayout> layout = info ? plane_layout(*info) : std::nullopt;
+  if (!layout) throw std::invalid_argument("plane: its counts or sizes overflow the format's fields");
+  return payload_bytes(*layout);
 }
 
 } // namespace slf::format

@@ -469,8 +469,8 @@ private:
     if (p.m1 == 0 || p.m2 == 0 || p.m1 > 4096 || p.m2 > 4096)
       return bad(plane_field::m1, fmt::format("angular resolution {}x{} out of range 1..4096", p.m1, p.m2));
     if (p.atoms == 0) return bad(plane_field::atoms, "atom count is 0");
-    if (p.method == static_cast<std::uint8_t>(Method::ceob) && p.atoms > 65536)
-      return bad(plane_field::atoms, fmt::format("{} CEOB exemplar pairs, at most 65536 (16-bit ids)", p.atoms));
+    if (const MethodTraits& traits = method_traits(static_cast<Method>(p.method)); p.atoms > traits.max_atoms)
+      return bad(plane_field::atoms, fmt::format("{} atoms, at most {} for {}", p.atoms, traits.max_atoms, traits.display_name));
     if (p.clusters == 0) return bad(plane_field::clusters, "cluster count is 0");
     // total is between the largest count (some HRDF has it) and n * layers (all have it).
     const std::uint64_t most = sat_mul(p.n, p.layers);
@@ -582,17 +582,8 @@ private:
     }
 
     // LOD table: layer j starts where the HRDFs with more than j coefficients begin.
-    std::vector<std::uint64_t> starts(std::size_t{p.layers} + 1, 0);
+    const std::vector<std::uint64_t> starts = layer_starts(counts, p.layers);
     {
-      std::vector<std::uint64_t> with_more(std::size_t{p.layers} + 1, 0); // HRDFs with count == j, then suffix sums
-      for (std::uint32_t c : counts) ++with_more[c];
-      std::uint64_t above = 0;
-      std::vector<std::uint64_t> layer_size(p.layers, 0);
-      for (std::size_t j = p.layers; j-- > 0;) {
-        above += with_more[j + 1];
-        layer_size[j] = above; // HRDFs with count > j
-      }
-      for (std::size_t j = 0; j < p.layers; ++j) starts[j + 1] = starts[j] + layer_size[j];
       const Payload& t = lod.value();
       for (std::size_t j = 0; j <= p.layers; ++j) {
         const auto stored = get<std::uint64_t>(t.bytes, j * 8);
@@ -647,7 +638,7 @@ private:
           c.index = rank;
         } else {
           const std::uint32_t v = unpack_bits(indices->bytes, s, l.index_bits);
-          c.index = e.method == Method::ceob ? ceob_index(v >> l.col_bits, v & col_mask) : v;
+          c.index = method_traits(e.method).index == IndexScheme::position ? ceob_index(v >> l.col_bits, v & col_mask) : v;
         }
       }
     }

@@ -1,4 +1,5 @@
 #include "slf/cook/eval/evaluation.h"
+#include "slf/cook/encode/codec_registry.h"
 
 #include <filesystem>
 #include <fstream>
@@ -48,7 +49,8 @@ TEST(Evaluation, SweepParamsMapCoefficientsToEachMethodsKnob) {
   EXPECT_EQ(sweep_params(Method::ksvd, 8, c, 1.0).k, 12u);
   EXPECT_EQ(sweep_params(Method::ksvd, 8, c, 1.0).t, 8u);
   EXPECT_EQ(sweep_params(Method::sh, 8, c, 1.0).t, 8u);
-  EXPECT_THROW(sweep_params(Method::ksvd, 13, c, 1.0), std::invalid_argument);
+  // More coefficients than atoms: the codec's own check refuses it, naming t and k.
+  EXPECT_THROW(codec_for(Method::ksvd).check(sweep_params(Method::ksvd, 13, c, 1.0), 8, 8), std::invalid_argument);
 }
 
 TEST(Evaluation, SweepGivesOneRowPerMethodAndCountAndMoreCoefficientsHelp) {

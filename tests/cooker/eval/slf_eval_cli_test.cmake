@@ -36,7 +36,7 @@ run_eval(2 "exactly one of" --csv "${csv}")
 run_eval(2 "needs --peak" --input "${csv}")
 run_eval(2 "exceeds the number of HRDFs|exceeds the [0-9]+ HRDFs" --synthetic fig4 --spatial 2 --clusters 9 --quiet
          --csv "${csv}")
-run_eval(2 "K-SVD" --synthetic fig4 --spatial 4 --atoms 2 --coefficients 4 --quiet --csv "${csv}")
+run_eval(2 "ksvd: t .* = 4 is out of range .*t <= k = 2" --synthetic fig4 --spatial 4 --atoms 2 --coefficients 4 --quiet --csv "${csv}")
 
 # Invalid input data: exit 1, the file named.
 file(WRITE "${WORK_DIR}/bad.npy" "this is not numpy")

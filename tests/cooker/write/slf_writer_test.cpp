@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "slf/cook/encode/codec_registry.h"
 #include "slf/cook/eval/synthetic_fig4.h"
 #include "slf/decode/decode.h"
 #include "slf/format/slf_reader.h"
@@ -102,7 +103,33 @@ TEST_P(SlfRoundTrip, WriteThenReadIsLossless) {
   EXPECT_TRUE(validate_file(path).empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(SlfEveryMethod, SlfRoundTrip, ::testing::Values(Method::ceob, Method::cpca, Method::sh, Method::ksvd),
+// What the codec reports as a plane's bytes is exactly what the writer stores for it: the
+// plane's sections, uncompressed, summed from the written file's own section table.
+TEST_P(SlfRoundTrip, ByteCostIsWhatTheWriterWrites) {
+  SlfAsset asset;
+  asset.objects.push_back(encode_object(GetParam(), false));
+  asset.objects.push_back(encode_object(GetParam(), true));
+  const std::vector<std::byte> bytes = serialize_slf(asset, {.compression = SectionCompression::none});
+  auto file = SlfFile::from_bytes(bytes, "byte_cost.slf");
+  ASSERT_TRUE(file) << file.error().message();
+  for (std::uint32_t o = 0; o < asset.objects.size(); ++o)
+    for (std::uint8_t plane = 0; plane < 3; ++plane) {
+      std::uint64_t written = 0;
+      for (const format::SectionEntry& e : file.value().sections())
+        if (e.object == o && e.plane == plane && e.type != static_cast<std::uint32_t>(format::SectionType::plane_info))
+          written += e.size;
+      const EncodedPlane& encoded = asset.objects[o].planes[plane].encoded;
+      EXPECT_EQ(codec_for(GetParam()).byte_cost(encoded), written) << "object " << o << " plane " << int{plane};
+      EXPECT_EQ(asset.objects[o].planes[plane].metrics.bytes, written); // what the record and report say
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(SlfEveryMethod, SlfRoundTrip,
+                         ::testing::ValuesIn([] {
+                           std::vector<Method> all;
+                           for (const MethodTraits& t : method_table()) all.push_back(t.method);
+                           return all;
+                         }()),
                          [](const auto& info) { return std::string(method_name(info.param)); });
 
 TEST(SlfWriter, EveryCompressionModeReadsBackTheSameAsset) {

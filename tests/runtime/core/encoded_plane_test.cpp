@@ -120,7 +120,7 @@ TEST(EncodedPlane, ValidateCapsShBasisFunctions) {
   p.dictionary_offset = {0, 0};
   p.coefficients = {{500, 1.0f}};
   p.coefficient_offset = {0, 1};
-  EXPECT_NE(validate(p).find("SH basis functions"), std::string::npos) << validate(p);
+  EXPECT_NE(validate(p).find("exceed the 256 that SH allows"), std::string::npos) << validate(p);
   p.atoms = 256;
   p.coefficients = {{255, 1.0f}};
   EXPECT_EQ(validate(p), "");

@@ -446,6 +446,11 @@ public:
           fmt::format("CEOB: membership tolerance {} is out of range (0, 1)", p.membership_tolerance));
   }
 
+  // k exemplar pairs (default 16, the paper's), t coefficients at most, epsilon as given.
+  CodecParams resolve(const CodecRequest& r) const override {
+    return {.k = r.k.value_or(kDefaultExemplars), .t = r.t.value_or(r.default_t), .epsilon = r.epsilon};
+  }
+
   std::uint32_t atoms(const CodecParams& p) const override { return p.k; }
 
   TrainedDictionary train(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed) const override {
@@ -518,16 +523,6 @@ private:
     return count;
   }
 
-  std::size_t byte_cost(const EncodedPlane& plane) const override {
-    std::uint32_t max_count = 0;
-    for (std::size_t i = 0; i < plane.n(); ++i) max_count = std::max<std::uint32_t>(max_count, static_cast<std::uint32_t>(plane.coefficient_count(i)));
-    const unsigned position_bits = index_bits(static_cast<std::uint64_t>(plane.m1)) + index_bits(static_cast<std::uint64_t>(plane.m2));
-    return plane.dictionary.size() * 2                                   // fp16 exemplar pairs
-           + plane.coefficients.size() * 2                               // fp16 values
-           + packed_bytes(plane.coefficients.size(), position_bits)      // (row, column) of each
-           + packed_bytes(plane.n(), index_bits(plane.atoms))            // exemplar id M_i
-           + coefficient_count_bytes(plane, max_count) + cluster_id_bytes(plane);
-  }
 };
 
 } // namespace

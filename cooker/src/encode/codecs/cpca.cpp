@@ -43,6 +43,12 @@ public:
       throw std::invalid_argument(fmt::format("CPCA: k = {} components is out of range [1, {}] (m1*m2)", p.k, m));
   }
 
+  // k = t components, each HRDF storing all k (a request's k does not apply: t is the count).
+  CodecParams resolve(const CodecRequest& r) const override {
+    const std::uint32_t t = r.t.value_or(r.default_t);
+    return {.k = t, .t = t};
+  }
+
   std::uint32_t atoms(const CodecParams& p) const override { return p.k; }
 
   TrainedDictionary train(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed) const override {
@@ -88,9 +94,6 @@ public:
     return code;
   }
 
-  std::size_t byte_cost(const EncodedPlane& plane) const override {
-    return plane.dictionary.size() * 2 + plane.coefficients.size() * 2 + cluster_id_bytes(plane);
-  }
 };
 
 } // namespace

@@ -371,6 +371,13 @@ public:
           params.t, t_max, params.k, m));
   }
 
+  // k atoms (default max(64, 2 t), the paper's 64), t <= k coefficients: where t is not given
+  // but k is, t follows k (`--exemplars 4` alone must not ask 32 coefficients of 4 atoms).
+  CodecParams resolve(const CodecRequest& r) const override {
+    const std::uint32_t t = r.t ? *r.t : r.k ? std::min(r.default_t, *r.k) : r.default_t;
+    return {.k = r.k.value_or(std::max(kDefaultAtoms, 2 * t)), .t = t};
+  }
+
   std::uint32_t atoms(const CodecParams& params) const override { return params.k; }
 
   TrainedDictionary train(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed) const override {
@@ -399,17 +406,6 @@ public:
     return omp_encode(dictionary, params.k, hrdf, std::min(params.t, params.k));
   }
 
-  // docs/codecs.md: per cluster K*m fp16 atom values; per HRDF a coefficient count and the
-  // cluster id; per coefficient an fp16 value and its atom id in index_bits(K) bits, the ids of
-  // the whole plane packed as one stream.
-  std::size_t byte_cost(const EncodedPlane& plane) const override {
-    std::size_t t_max = 0;
-    for (std::size_t i = 0; i < plane.n(); ++i) t_max = std::max(t_max, plane.coefficient_count(i));
-    const std::size_t coefficients = plane.coefficients.size();
-    return 2 * plane.clusters() * dictionary_size(Method::ksvd, plane.m1, plane.m2, plane.atoms) +
-           coefficient_count_bytes(plane, static_cast<std::uint32_t>(t_max)) + 2 * coefficients +
-           packed_bytes(coefficients, index_bits(plane.atoms)) + cluster_id_bytes(plane);
-  }
 };
 
 } // namespace

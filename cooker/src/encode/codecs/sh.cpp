@@ -88,6 +88,9 @@ public:
   // One global analytic basis: clustering would only repeat the same fit per cluster.
   bool uses_clusters() const override { return false; }
 
+  // t basis functions (bands in order); k and epsilon do not apply.
+  CodecParams resolve(const CodecRequest& r) const override { return {.t = r.t.value_or(r.default_t)}; }
+
   std::uint32_t atoms(const CodecParams& params) const override { return params.t; }
 
   // The basis is analytic: dictionary_size(Method::sh, ...) == 0.
@@ -116,12 +119,6 @@ public:
     return code;
   }
 
-  // Per HRDF, t fp16 coefficients and nothing else: no cluster id (one cluster), no
-  // dictionary (analytic basis), no per-HRDF count or indices (t is fixed and the indices are
-  // 0..t-1).
-  std::size_t byte_cost(const EncodedPlane& plane) const override {
-    return plane.n() * static_cast<std::size_t>(plane.atoms) * kFp16Bytes;
-  }
 };
 
 } // namespace

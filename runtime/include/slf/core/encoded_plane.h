@@ -32,16 +32,16 @@
 #include <string_view>
 #include <vector>
 
-namespace slf {
+#include "slf/core/method.h"
 
-enum class Method : std::uint8_t { ceob = 0, cpca = 1, sh = 2, ksvd = 3 };
+namespace slf {
 
 // CEOB coefficient positions (see above).
 constexpr std::uint32_t ceob_index(std::uint32_t row, std::uint32_t col) { return (row << 16) | col; }
 constexpr std::uint32_t ceob_row(std::uint32_t index) { return index >> 16; }
 constexpr std::uint32_t ceob_col(std::uint32_t index) { return index & 0xFFFFu; }
-inline constexpr int kMethodCount = 4;
 
+// The method's name ("ceob", ...): method_traits(m).name.
 std::string_view method_name(Method m);
 
 struct Coefficient {

@@ -23,6 +23,7 @@
 #include <span>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "slf/core/encoded_plane.h"
 
@@ -290,5 +291,26 @@ struct PlaneLayout {
 // nullopt when a size overflows 64 bits or a field is out of the range the format allows
 // (method, m1/m2 in 1..4096); the reader reports those before calling it.
 std::optional<PlaneLayout> plane_layout(const PlaneInfo& p);
+
+// Bytes of a plane's sections as stored uncompressed (cluster map, exemplar ids, counts, LOD
+// table, dictionary, values, indices): what a runtime uploads for the plane, and what the
+// cooker reports as its size (Codec::byte_cost is this, so the two can never disagree).
+std::uint64_t payload_bytes(const PlaneLayout& layout);
+
+// ---- an EncodedPlane as stored -----------------------------------------------------------
+
+// The shape fields of a validate()d plane's record: method, subsample, flags (uniform counts,
+// implicit indices), m1, m2, atoms, clusters, n, coefficient_total and layers (the largest
+// count). The requested parameters and the metrics are the writer's to fill. nullopt when a
+// count exceeds the record's 32-bit fields.
+std::optional<PlaneInfo> plane_shape(const EncodedPlane& plane);
+// Where each coefficient-rank layer starts in the rank-major coefficient order (the LOD table):
+// layer r holds coefficient r of every HRDF that has more than r, in HRDF order; the result has
+// layers + 1 entries, the last the total. counts[i] is HRDF i's count, each <= layers. The
+// writer lays coefficients out by it and the reader checks the stored table against it.
+std::vector<std::uint64_t> layer_starts(std::span<const std::uint32_t> counts, std::uint32_t layers);
+// payload_bytes of the plane as the writer stores it. Precondition: validate(plane) passed;
+// std::invalid_argument when its counts do not fit the record.
+std::uint64_t stored_bytes(const EncodedPlane& plane);
 
 } // namespace slf::format

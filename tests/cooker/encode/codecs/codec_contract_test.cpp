@@ -92,7 +92,12 @@ TEST_P(CodecContract, RejectsZeroCoefficients) {
   EXPECT_THROW(codec().check(p, 8, 8), std::invalid_argument);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCodecs, CodecContract, ::testing::Values(Method::ceob, Method::cpca, Method::sh, Method::ksvd),
+// Every registered codec, from the registry itself: a new row gets these checks.
+INSTANTIATE_TEST_SUITE_P(AllCodecs, CodecContract, ::testing::ValuesIn([] {
+                           std::vector<Method> all;
+                           for (const Codec* c : all_codecs()) all.push_back(c->method());
+                           return all;
+                         }()),
                          [](const auto& info) { return std::string(method_name(info.param)); });
 
 } // namespace

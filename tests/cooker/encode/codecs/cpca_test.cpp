@@ -81,8 +81,9 @@ TEST(Cpca, ByteCostCountsDictionaryCoefficientsAndClusterIds) {
   std::vector<std::uint32_t> ids(p.n);
   for (std::size_t i = 0; i < p.n; ++i) ids[i] = static_cast<std::uint32_t>(i % 4);
   const EncodedPlane e = encode_plane(p, ids, cpca_codec(), {.k = 6});
-  // 4 clusters x (mean + 6 components) x 32 values x 2 bytes + 64 x 6 x 2 + 64 ids x 2 bits.
-  EXPECT_EQ(cpca_codec().byte_cost(e), 4u * 7 * 32 * 2 + 64u * 6 * 2 + 16u);
+  // 4 clusters x (mean + 6 components) x 32 values x 2 bytes + 64 x 6 x 2 + 64 ids x 2 bits,
+  // and the LOD table's 7 starts; counts are uniform and indices implicit, so neither is stored.
+  EXPECT_EQ(cpca_codec().byte_cost(e), 4u * 7 * 32 * 2 + 64u * 6 * 2 + 16u + 7u * 8);
 }
 
 TEST(Cpca, RejectsBadK) {

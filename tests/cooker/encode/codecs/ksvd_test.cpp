@@ -422,9 +422,9 @@ TEST(KsvdCodec, ByteCostAddsUp) {
   plane.coefficients = {{3, 1.0f}, {1, 0.5f}, {15, 2.0f}, {0, -1.0f}, {2, 0.25f}};
   plane.coefficient_offset = {0, 2, 2, 5};
   ASSERT_EQ(validate(plane), "");
-  const std::size_t shared = coefficient_count_bytes(plane, 3) + cluster_id_bytes(plane);
-  // 2 clusters x 8 x 16 fp16 atom values, 5 fp16 values, 5 x 4 bits of ids = 3 bytes.
-  EXPECT_EQ(ksvd_codec().byte_cost(plane), shared + 2 * 2 * 8 * 16 + 2 * 5 + 3);
+  // Counts 2, 0, 3 at 2 bits (1 byte), cluster ids at 1 bit (1 byte), 2 clusters x 8 x 16
+  // fp16 atom values, 5 fp16 values, 5 x 4 bits of ids = 3 bytes, and 4 LOD-table starts.
+  EXPECT_EQ(ksvd_codec().byte_cost(plane), 1u + 1u + 2 * 2 * 8 * 16 + 2 * 5 + 3 + 4 * 8);
 }
 
 } // namespace

@@ -282,15 +282,17 @@ TEST(ShCodec, CheckRejectsBadParameters) {
   EXPECT_THROW(sh_codec().encode({}, h, params_with_t(4), 8, 16), std::invalid_argument);
 }
 
-// (e) t fp16 values per HRDF and nothing else.
-TEST(ShCodec, ByteCostIsTwoBytesPerCoefficient) {
+// (e) t fp16 values per HRDF and the LOD table: one cluster (no cluster map), implicit indices
+// (coefficient r is basis function r) and uniform counts store nothing else.
+TEST(ShCodec, ByteCostIsTwoBytesPerCoefficientAndTheLodTable) {
   for (const auto& [n, t] : {std::pair{std::size_t{0}, 16u}, std::pair{std::size_t{37}, 16u},
                             std::pair{std::size_t{1024}, 64u}, std::pair{std::size_t{5}, 1u}}) {
     HrdfCode code;
     for (std::uint32_t j = 0; j < t; ++j) code.coefficients.push_back({j, 0.5f});
     const EncodedPlane plane = make_plane(32, 16, t, std::vector<HrdfCode>(n, code));
     ASSERT_EQ(validate(plane), "");
-    EXPECT_EQ(sh_codec().byte_cost(plane), n * t * 2) << "n = " << n << ", t = " << t;
+    const std::size_t layers = n > 0 ? t : 0;
+    EXPECT_EQ(sh_codec().byte_cost(plane), n * t * 2 + 8 * (layers + 1)) << "n = " << n << ", t = " << t;
   }
 }
 

@@ -30,8 +30,6 @@ inline constexpr std::uint32_t kMaxSparsity = 65536;
 inline constexpr int kMaxAngular = 256;
 inline constexpr int kMaxSpp = 1 << 20;
 inline constexpr int kMaxLodLevels = 17; // lod_level_count(kMaxSparsity)
-inline constexpr std::uint32_t kDefaultCeobExemplars = 16;
-inline constexpr std::uint32_t kDefaultKsvdAtoms = 64; // at least; 2 t where that is more
 inline constexpr std::array<std::uint32_t, 3> kDefaultSparsity{32, 16, 16}; // the paper's t (Y, Cb, Cr)
 
 // Per-object settings that replace the scene-wide ones for one object (the config's
@@ -51,11 +49,11 @@ struct CookSettings {
   std::filesystem::path output_dir; // receives <stem>.slf and <stem>.gltf/.glb (<stem>.<method>.* for several methods)
   std::vector<Method> methods{Method::ceob};
   std::size_t clusters = 8;                           // tau, per plane
-  // k: CEOB exemplar pairs, K-SVD atoms. Unset: CEOB 16 (the paper's), K-SVD max(64, 2 t) per
-  // plane (K-SVD needs k >= t). CPCA always uses k = t components.
+  // k: CEOB exemplar pairs, K-SVD atoms. Unset: each method's default (Codec::resolve: CEOB 16,
+  // the paper's; K-SVD max(64, 2 t) per plane, as K-SVD needs k >= t). CPCA uses k = t.
   std::optional<std::uint32_t> exemplars;
-  // t per plane (Y, Cb, Cr). Unset: kDefaultSparsity, except for K-SVD with `exemplars` set,
-  // whose t is then at most k (K-SVD needs t <= k).
+  // t per plane (Y, Cb, Cr). Unset: kDefaultSparsity, as each method takes it (Codec::resolve:
+  // K-SVD's t is then at most a given k).
   std::optional<std::array<std::uint32_t, 3>> sparsity;
   double epsilon = 0.0;                               // CEOB error threshold (docs/codecs.md)
   bool chroma_subsample = false;                      // encode Cb, Cr at half angular resolution

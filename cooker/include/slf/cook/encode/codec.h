@@ -1,9 +1,9 @@
 // The codec interface: one small contract that CEOB, CPCA, SH and K-SVD implement, one file
-// pair each under cooker/src/codecs/, registered in codec_registry.cpp.
+// pair each under encode/codecs/, registered in codec_registry.cpp.
 //
 // A codec learns a dictionary for one cluster (train), encodes one HRDF against it
-// (encode) and states its storage cost (byte_cost). Decoding is the runtime's reference
-// decoder (slf/decode.h) on the EncodedPlane that encode_plane() assembles, so the cooker
+// (encode); its storage cost (byte_cost) is the format's. Decoding is the runtime's reference
+// decoder (slf/decode/decode.h) on the EncodedPlane that encode_plane() assembles, so the cooker
 // measures exactly what the runtime will reconstruct.
 //
 // Threading: codecs are stateless; train and encode may run concurrently on different
@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -45,6 +46,15 @@ struct CodecParams {
   // Whether coefficients will be stored at fp16 (encode_plane sets it from
   // EncodeOptions::round_to_fp16): CEOB then checks epsilon with the rounded values.
   bool storage_fp16 = false;
+};
+
+// The user's settings for one plane as a cook or a sweep states them (the paper's t, k and
+// epsilon), before a method turns them into its CodecParams (Codec::resolve).
+struct CodecRequest {
+  std::optional<std::uint32_t> t; // coefficients per HRDF; unset: default_t (or less, see resolve)
+  std::optional<std::uint32_t> k; // exemplar pairs / components / atoms; unset: the method's default
+  std::uint32_t default_t = 32;   // the plane's default t (the paper: 32 for Y, 16 for Cb and Cr)
+  double epsilon = 0.0;           // CEOB's error threshold; the other methods take none
 };
 
 // The HRDFs of one cluster, gathered contiguously (count x m1*m2, row-major).
@@ -82,6 +92,10 @@ public:
   // Throws std::invalid_argument, naming the parameter, its value and the valid range, when
   // `params` do not suit this codec at m1 x m2.
   virtual void check(const CodecParams& params, int m1, int m2) const = 0;
+  // What t and k mean for this method: its CodecParams for `request` (k, t, epsilon; the other
+  // fields keep their defaults). The one statement of each method's parameter policy, shared
+  // by slf-cook and slf-eval. Unchecked: check() says whether the result is valid.
+  virtual CodecParams resolve(const CodecRequest& request) const = 0;
   // Whether HRDFs are clustered first (SH uses one global basis and ignores tau).
   virtual bool uses_clusters() const { return true; }
   // EncodedPlane::atoms for these parameters.
@@ -98,18 +112,12 @@ public:
   // Coefficients come out in LOD order. Throws std::invalid_argument on mismatched sizes.
   virtual HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf,
                           const CodecParams& params, int m1, int m2) const = 0;
-  // Bytes to store `plane` at its storage precision: fp16 values, indices packed to the
-  // fewest bits, everything the runtime needs (docs/codecs.md has the accounting).
-  virtual std::size_t byte_cost(const EncodedPlane& plane) const = 0;
+  // Bytes to store `plane`: exactly the sections the .slf writer stores for it, uncompressed
+  // (format::stored_bytes: cluster map, exemplar ids, counts, LOD table, dictionary, values,
+  // indices; docs/format.md). One definition for every method, so the rates the cooker
+  // reports and the assets it writes can never disagree (slf_writer_test checks both).
+  // Precondition: validate(plane) passed.
+  std::size_t byte_cost(const EncodedPlane& plane) const;
 };
-
-// Bits needed to store values in [0, count): 0 for count <= 1.
-unsigned index_bits(std::uint64_t count);
-// Bytes of `count` fields of `bits` bits each, packed.
-std::size_t packed_bytes(std::size_t count, unsigned bits);
-// Bytes of what every clustered method stores alike: the cluster id of each HRDF.
-std::size_t cluster_id_bytes(const EncodedPlane& plane);
-// Bytes of a per-HRDF coefficient count for variable-length methods (CEOB, K-SVD).
-std::size_t coefficient_count_bytes(const EncodedPlane& plane, std::uint32_t max_count);
 
 } // namespace slf::cook

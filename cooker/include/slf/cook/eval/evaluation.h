@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "slf/cook/encode/codec_registry.h"
 #include "slf/cook/encode/encode_object.h"
 #include "slf/cook/measure/metrics.h"
 #include "slf/core/hrdf_plane.h"
@@ -16,11 +17,11 @@
 namespace slf::cook {
 
 struct SweepConfig {
-  std::vector<Method> methods{Method::ceob, Method::cpca, Method::ksvd, Method::sh};
+  std::vector<Method> methods = all_methods(); // every registered codec, in Method order
   std::vector<std::uint32_t> coefficients{2, 4, 8, 16, 32, 64};
   std::size_t clusters = 8;    // tau, shared by the clustered methods
   std::uint32_t exemplars = 16; // CEOB k (the paper: 16)
-  std::uint32_t atoms = 64;     // K-SVD dictionary size (the paper: 64)
+  std::uint32_t atoms = 64;     // the dictionary size of methods without exemplars that have one: K-SVD (the paper: 64)
   std::uint32_t ksvd_iterations = 10;
   double train_fraction = 0.5;
   double epsilon = 0.0; // CEOB's error threshold; 0 keeps exactly t coefficients

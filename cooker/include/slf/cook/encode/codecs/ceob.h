@@ -34,6 +34,8 @@ namespace slf::cook {
 
 const Codec& ceob_codec();
 
+inline constexpr std::uint32_t kDefaultExemplars = 16; // k, the paper's
+
 // What training did, for tests and reports.
 struct CeobTrace {
   // Free energy after every update step (only filled when recording is requested: it costs

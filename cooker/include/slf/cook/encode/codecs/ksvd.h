@@ -40,6 +40,8 @@ namespace slf::cook {
 // 1 <= t <= min(k, m1*m2). The returned object lives for the whole program.
 const Codec& ksvd_codec();
 
+inline constexpr std::uint32_t kDefaultAtoms = 64; // k, the paper's (at least: 2 t where that is more)
+
 // What train_ksvd did, for tests and tuning.
 struct KsvdTrace {
   // ||Y - DX||_F^2 over the cluster (in double) after each iteration: ksvd_iterations
