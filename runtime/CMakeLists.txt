@@ -21,7 +21,10 @@ add_library(slf_runtime
   src/math/tangent_frame.cpp
   src/math/sh_basis.cpp
   src/format/slf_format.cpp
-  src/format/slf_reader.cpp
+  src/format/slf_diagnostics.cpp
+  src/format/slf_file.cpp
+  src/format/object_loader.cpp
+  src/format/validate_file.cpp
   src/decode/decode.cpp
   src/decode/ceob_decode.cpp
   src/decode/cpca_decode.cpp

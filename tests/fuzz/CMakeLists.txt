@@ -6,7 +6,10 @@
 set(SLF_FUZZ_SOURCES
   ${PROJECT_SOURCE_DIR}/tests/fuzz/slf_reader_fuzz.cpp
   ${PROJECT_SOURCE_DIR}/runtime/src/format/slf_format.cpp
-  ${PROJECT_SOURCE_DIR}/runtime/src/format/slf_reader.cpp
+  ${PROJECT_SOURCE_DIR}/runtime/src/format/slf_diagnostics.cpp
+  ${PROJECT_SOURCE_DIR}/runtime/src/format/slf_file.cpp
+  ${PROJECT_SOURCE_DIR}/runtime/src/format/object_loader.cpp
+  ${PROJECT_SOURCE_DIR}/runtime/src/format/validate_file.cpp
   ${PROJECT_SOURCE_DIR}/runtime/src/core/encoded_plane.cpp
   ${PROJECT_SOURCE_DIR}/runtime/src/core/method.cpp
   ${PROJECT_SOURCE_DIR}/runtime/src/math/sh_basis.cpp
@@ -35,7 +38,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND NOT SLF_CLANGXX)
   message(STATUS "slf_reader_fuzz: no clang++, fuzz target skipped")
 elseif(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   set(SLF_FUZZ_BINARY ${CMAKE_CURRENT_BINARY_DIR}/slf_reader_fuzz)
-  file(GLOB SLF_FUZZ_HEADERS ${PROJECT_SOURCE_DIR}/runtime/include/slf/*/*.h ${PROJECT_SOURCE_DIR}/runtime/src/decode/*.h)
+  file(GLOB SLF_FUZZ_HEADERS ${PROJECT_SOURCE_DIR}/runtime/include/slf/*/*.h ${PROJECT_SOURCE_DIR}/runtime/src/decode/*.h ${PROJECT_SOURCE_DIR}/runtime/src/format/*.h)
   # fmt header-only: no link against a library built by another compiler.
   add_custom_command(
     OUTPUT ${SLF_FUZZ_BINARY}

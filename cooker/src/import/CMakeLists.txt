@@ -12,6 +12,10 @@ find_package(nlohmann_json 3 REQUIRED)
 
 target_sources(slf_cooker PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_import.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/import_materials.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/import_primitives.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/import_nodes.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/import_lights.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_document.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/safe_files.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/accessor_read.cpp
