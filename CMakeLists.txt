@@ -19,6 +19,7 @@ find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 
+add_subdirectory(tools/common)
 add_subdirectory(runtime)
 add_subdirectory(cooker)
 

@@ -18,7 +18,7 @@ slf_target_defaults(slf_cooker)
 # whose files use no Eigen turn them back on for those files.
 target_compile_options(slf_cooker PRIVATE -Wno-conversion -Wno-shadow)
 
-foreach(stage import place trace bake cluster encode measure write cook render eval)
+foreach(stage common import place trace bake cluster encode measure write cook render eval)
   add_subdirectory(src/${stage})
 endforeach()
 

@@ -2,6 +2,6 @@
 foreach(tool slf-eval slf-cook slf-render)
   string(REPLACE "-" "_" source ${tool})
   add_executable(${tool} ${source}.cpp)
-  target_link_libraries(${tool} PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
+  target_link_libraries(${tool} PRIVATE slf::cooker slf::tool CLI11::CLI11 fmt::fmt)
   slf_target_defaults(${tool})
 endforeach()

@@ -4,18 +4,18 @@
 //
 // Exit codes: 0 success, 1 invalid input, 2 invalid arguments, 3 I/O failure, 4 internal
 // error, 130 cancelled. Errors go to stderr as "slf-cook: error: <file>: <where>: <what>".
-#include <atomic>
+#include <algorithm>
 #include <cmath>
-#include <span>
-#include <csignal>
 #include <cstdio>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "progress_bar.h"
+#include "slf/tool/stage_progress.h"
+#include "slf/tool/tool.h"
 #include "slf/cook/encode/codec_registry.h"
 #include "slf/cook/cook/cook.h"
 #include "slf/cook/cook/cook_config.h"
@@ -26,13 +26,10 @@ namespace {
 using namespace slf;
 using namespace slf::cook;
 
-std::atomic<bool> g_cancel{false};
-extern "C" void on_sigint(int) { g_cancel = true; }
+using tools::ExitCode;
+constexpr const char* kTool = "slf-cook";
 
-int fail(int code, const std::string& what) {
-  fmt::print(stderr, "slf-cook: error: {}\n", what);
-  return code;
-}
+int fail(ExitCode code, const std::string& what) { return tools::fail(kTool, code, what); }
 
 void print_report(const CookReport& report) {
   // k as stored per plane (Y/Cb/Cr): fewer than requested where the clusters need no more.
@@ -78,7 +75,13 @@ void print_report(const CookReport& report) {
   for (const auto& p : report.outputs) fmt::print("wrote {}\n", p.string());
 }
 
-int exit_code(CookErrorKind kind) { return static_cast<int>(kind); }
+ExitCode exit_code(CookErrorKind kind) { return static_cast<ExitCode>(kind); } // the same numbers
+
+// The flag that sets a config key: "lod_levels" -> "--lod-levels", "sparsity[1]" -> "--sparsity[1]".
+std::string flag_for(std::string key) {
+  std::replace(key.begin(), key.end(), '_', '-');
+  return "--" + key;
+}
 
 } // namespace
 
@@ -97,21 +100,21 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", out, "Output folder: <scene>.slf and <scene>.gltf (or .glb)");
   app.add_option("--config", config, "JSON config (docs/cook.md); flags override it");
   app.add_option("--method", methods, fmt::format("{}; several cook one asset each", method_names()))->delimiter(',');
-  app.add_option("--clusters", clusters, "tau: clusters per plane")->check(CLI::Range(std::size_t{1}, kMaxClusters));
-  app.add_option("--exemplars", exemplars, "k: CEOB exemplar pairs, K-SVD atoms")->check(CLI::Range(1u, kMaxExemplars));
-  app.add_option("--sparsity", sparsity, "t per plane Y,Cb,Cr")->delimiter(',')->expected(3)->check(CLI::Range(1u, kMaxSparsity));
-  app.add_option("--error", epsilon, "CEOB epsilon (per-HRDF RMSE <= epsilon * peak)")->check(CLI::Range(0.0, 1.0));
+  // Values are judged by check_cook_values, as the config's are: the same message either way.
+  app.add_option("--clusters", clusters, "tau: clusters per plane");
+  app.add_option("--exemplars", exemplars, "k: CEOB exemplar pairs, K-SVD atoms");
+  app.add_option("--sparsity", sparsity, "t per plane Y,Cb,Cr")->delimiter(',')->expected(3);
+  app.add_option("--error", epsilon, "CEOB epsilon (per-HRDF RMSE <= epsilon * peak)");
   app.add_option("--angular", angular, "HRDF resolution m1xm2 (default 32x16)");
-  app.add_option("--resolution", resolution, "Texels per side of each object's grid")
-      ->check(CLI::Range(kMinPlacementResolution, kMaxPlacementResolution));
-  app.add_option("--spp", spp, "Incident samples per point")->check(CLI::Range(1, kMaxSpp));
-  app.add_option("--lod-levels", lod_levels, "LOD levels measured and advertised (each halves t)")->check(CLI::Range(1, kMaxLodLevels));
+  app.add_option("--resolution", resolution, "Texels per side of each object's grid");
+  app.add_option("--spp", spp, "Incident samples per point");
+  app.add_option("--lod-levels", lod_levels, "LOD levels measured and advertised (each halves t)");
   app.add_option("--placement", placement, "auto (texels where a UV set allows, else vertices), texel, vertex")
       ->check(CLI::IsMember({"auto", "texel", "vertex"}));
   app.add_flag("--chroma-subsample", chroma, "Encode Cb and Cr at half angular resolution");
   app.add_option("--environment", environment, "Environment: r,g,b radiance or a lat-long .hdr");
   app.add_option("--seed", seed, "Random seed (same seed, same output)");
-  app.add_option("--threads", threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--threads", threads, "Worker threads (0: all cores)");
   app.add_option("--cache", cache, "Cache folder: unchanged bakes and encodings are loaded, not redone");
   app.add_option("--report", report_path, "Write the report as JSON");
   app.add_option("--depfile", depfile, "Write a Make depfile listing every file the cook read");
@@ -122,8 +125,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "slf-cook: error: command line: {}\nRun with --help for the options.\n", e.what());
-    return 2;
+    return fail(ExitCode::invalid_arguments, fmt::format("command line: {}\nRun with --help for the options.", e.what()));
   }
 
   CookSettings s;
@@ -185,19 +187,24 @@ int main(int argc, char** argv) {
                       "no output folder: give -o DIR (or \"output\" in the config)");
     s.scene = scene;
     s.output_dir = *from_config.output;
+    // The config's values were judged when it was read; whatever is wrong now came from a flag.
+    try {
+      check_cook_values(s);
+    } catch (const CookError& e) {
+      throw CookError(e.kind(), "command line", flag_for(e.where()), e.what_only());
+    }
   } catch (const CookError& e) {
     return fail(exit_code(e.kind()), e.what());
   }
 
-  std::signal(SIGINT, on_sigint);
-  std::signal(SIGTERM, on_sigint);
-  slf::tools::StageProgress bar(from_config.quiet.value_or(false));
+  tools::install_cancel_handler();
+  tools::StageProgress bar(from_config.quiet.value_or(false));
   try {
-    const CookReport report = cook_scene(s, [&](const CookProgressInfo& p) {
+    const CookReport report = cook_scene(s, [&](const ProgressInfo& p) {
       bar.update(p.stage, p.item, p.done, p.total);
-      return !g_cancel.load();
+      return !tools::cancel_requested();
     });
-    for (const std::string& w : report.warnings) fmt::print(stderr, "slf-cook: warning: {}\n", w);
+    for (const std::string& w : report.warnings) tools::warn(kTool, w);
     print_report(report);
     // The report and depfile are written after the assets: a build system that sees the
     // depfile knows the outputs are complete.
@@ -206,7 +213,7 @@ int main(int argc, char** argv) {
       try {
         write_file_atomically(*from_config.report, std::as_bytes(std::span(json)));
       } catch (const std::exception& e) {
-        return fail(3, e.what());
+        return fail(ExitCode::io, e.what());
       }
     }
     if (!depfile.empty()) {
@@ -215,17 +222,17 @@ int main(int argc, char** argv) {
       try {
         write_file_atomically(depfile, std::as_bytes(std::span(text)));
       } catch (const std::exception& e) {
-        return fail(3, e.what());
+        return fail(ExitCode::io, e.what());
       }
     }
     return 0;
-  } catch (const CookCancelled&) {
-    return fail(130, fmt::format("{}: cancelled; no output written", scene));
+  } catch (const Cancelled&) {
+    return fail(ExitCode::cancelled, fmt::format("{}: cancelled; no output written", scene));
   } catch (const CookError& e) {
     return fail(exit_code(e.kind()), e.what());
   } catch (const std::bad_alloc&) {
-    return fail(4, fmt::format("{}: out of memory", scene));
+    return fail(ExitCode::internal, fmt::format("{}: out of memory", scene));
   } catch (const std::exception& e) {
-    return fail(4, fmt::format("{}: internal error: {}", scene, e.what()));
+    return fail(ExitCode::internal, fmt::format("{}: internal error: {}", scene, e.what()));
   }
 }

@@ -4,53 +4,24 @@
 //
 // Exit codes: 0 success, 1 invalid input data, 2 invalid arguments, 3 I/O failure,
 // 4 internal error, 130 cancelled (Ctrl-C). Outputs are written only when everything succeeded.
-#include <atomic>
-#include <chrono>
-#include <csignal>
-#include <cstdio>
 #include <optional>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "progress_bar.h"
 #include "slf/cook/encode/codec_registry.h"
-#include "slf/cook/encode/encode_object.h"
-#include "slf/cook/eval/evaluation.h"
-#include "slf/cook/eval/npy_io.h"
-#include "slf/cook/eval/synthetic_fig4.h"
+#include "slf/cook/eval/evaluate.h"
+#include "slf/tool/stage_progress.h"
+#include "slf/tool/tool.h"
 
 namespace {
 
 using namespace slf;
 using namespace slf::cook;
-
-std::atomic<bool> g_cancel{false};
-extern "C" void on_sigint(int) { g_cancel = true; }
-
-struct Dataset {
-  std::string name;
-  double roughness = -1.0;
-  RawSlf slf;
-  int planes = 3;
-};
-
-// Progress on stderr (progress_bar.h), with Ctrl-C as the answer to "go on?".
-class Progress {
-public:
-  explicit Progress(bool quiet) : bar_(quiet) {}
-  bool update(const std::string& stage, std::size_t done, std::size_t total) {
-    bar_.update(stage, "", done, total);
-    return !g_cancel;
-  }
-  void restart() { bar_.restart(); }
-
-private:
-  slf::tools::StageProgress bar_;
-};
+using tools::ExitCode;
+constexpr const char* kTool = "slf-eval";
 
 std::vector<Method> parse_methods(const std::vector<std::string>& names) {
   std::vector<Method> out;
@@ -62,29 +33,24 @@ std::vector<Method> parse_methods(const std::vector<std::string>& names) {
   return out;
 }
 
-int fail(int code, const std::string& what) {
-  fmt::print(stderr, "slf-eval: error: {}\n", what);
-  return code;
-}
+int fail(ExitCode code, const std::string& what) { return tools::fail(kTool, code, what); }
 
 } // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"slf-eval: compare CEOB, CPCA, K-SVD and SH on surface light field data (the paper's Figure 4)"};
-  std::string synthetic, input, csv;
-  std::optional<double> peak;
-  SweepConfig config;
+  std::string input, csv;
+  EvalSettings settings;
+  SweepConfig& config = settings.sweep;
   std::vector<std::string> methods;
   for (Method m : all_methods()) methods.emplace_back(method_name(m));
-  std::vector<double> roughness{0.5, 0.05, 0.005};
-  Fig4Params fig4;
-  bool object_report = false, quiet = false, no_fp16 = false;
+  bool quiet = false, no_fp16 = false;
 
-  app.add_option("--synthetic", synthetic, "Generated dataset: fig4 (the paper's Figure 4 sphere)")
+  app.add_option("--synthetic", settings.synthetic, "Generated dataset: fig4 (the paper's Figure 4 sphere)")
       ->check(CLI::IsMember({"fig4"}));
   app.add_option("--input", input, "HRDFs as .npy: float32/64, n x m1 x m2 (one plane) or n x m1 x m2 x 3 (linear RGB)")
       ->check(CLI::ExistingFile);
-  app.add_option("--peak", peak, "Eq. 5's l for --input: the brightest light's emitted radiance")
+  app.add_option("--peak", settings.peak, "Eq. 5's l for --input: the brightest light's emitted radiance")
       ->check(CLI::PositiveNumber);
   app.add_option("--csv", csv, "Write roughness,method,coefficients,psnr_eq5,psnr,bytes to this file");
   app.add_option("--clusters", config.clusters, "tau: clusters (K-Means++, L1)")->check(CLI::Range(1, 65535));
@@ -97,100 +63,55 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 1.0));
   app.add_option("--coefficients", config.coefficients, "Coefficient counts to sweep")->delimiter(',')->check(CLI::Range(1, 4096));
   app.add_option("--methods", methods, "Methods to compare")->delimiter(',');
-  app.add_option("--roughness", roughness, "fig4: GGX roughness values")->delimiter(',')->check(CLI::Range(1e-4, 1.0));
-  app.add_option("--spatial", fig4.spatial, "fig4: spatial samples per side")->check(CLI::Range(1, 1024));
+  app.add_option("--roughness", settings.roughness, "fig4: GGX roughness values")->delimiter(',')->check(CLI::Range(1e-4, 1.0));
+  app.add_option("--spatial", settings.fig4.spatial, "fig4: spatial samples per side")->check(CLI::Range(1, 1024));
   app.add_option("--seed", config.seed, "Random seed (same seed, same output)");
   app.add_option("--threads", config.threads, "Worker threads (0: all cores); output does not depend on it")
       ->check(CLI::Range(0, 1024));
-  app.add_flag("--object-report", object_report,
+  app.add_flag("--object-report", settings.object_report,
                "Also encode all three planes at the paper's per-plane settings (t = 32/16/16), with and without 2x chroma subsampling");
   app.add_flag("--no-fp16", no_fp16, "Measure at float precision instead of the fp16 storage precision");
   app.add_flag("--quiet", quiet, "No progress output");
   try {
     app.parse(argc, argv);
-    if (synthetic.empty() == input.empty()) throw CLI::ValidationError("give exactly one of --synthetic and --input");
-    if (!input.empty() && !peak) throw CLI::ValidationError("--input needs --peak (Eq. 5's brightest light intensity)");
+    if (settings.synthetic.empty() == input.empty()) throw CLI::ValidationError("give exactly one of --synthetic and --input");
+    if (!input.empty() && !settings.peak) throw CLI::ValidationError("--input needs --peak (Eq. 5's brightest light intensity)");
     config.methods = parse_methods(methods);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    return static_cast<int>(rc == 0 ? ExitCode::success : ExitCode::invalid_arguments);
   }
   config.fp16 = !no_fp16;
-  fig4.threads = config.threads;
-  fig4.seed = config.seed;
-  std::signal(SIGINT, on_sigint);
-  Progress progress(quiet);
+  settings.input = input;
 
+  tools::install_cancel_handler();
+  tools::StageProgress bar(quiet);
   try {
-    std::vector<Dataset> datasets;
-    if (!input.empty()) {
-      NpyHrdfs loaded = read_npy_hrdfs(input, static_cast<float>(*peak));
-      datasets.push_back({std::filesystem::path(input).filename().string(), -1.0, std::move(loaded.slf), loaded.planes});
-    } else {
-      std::size_t done = 0;
-      for (double a : roughness) {
-        fig4.roughness = a;
-        datasets.push_back({fmt::format("fig4 sphere, GGX alpha {:g}", a), a, make_fig4_sphere(fig4), 3});
-        if (!progress.update("generating fig4", ++done, roughness.size())) return fail(130, "cancelled");
-      }
-    }
-
-    std::vector<SweepRow> rows;
-    for (const Dataset& d : datasets) {
-      if (!quiet)
-        fmt::print(stderr, "{}: {} HRDFs of {}x{}, peak {:g}\n", d.name, d.slf.n, d.slf.m1, d.slf.m2, d.slf.peak);
-      progress.restart();
-      const auto sweep = run_sweep(d.slf.plane(PlaneId::y), d.slf.peak, d.name, d.roughness, config,
-                                   [&](const SweepRow&, std::size_t done, std::size_t total) {
-                                     return progress.update("sweep", done, total);
-                                   });
-      rows.insert(rows.end(), sweep.begin(), sweep.end());
-    }
+    const EvalResult result = evaluate(settings, [&](const ProgressInfo& p) {
+      if (p.stage == "sweep" && p.done == 0) bar.restart(); // one bar per dataset
+      bar.update(p.stage, p.item, p.done, p.total);
+      return !tools::cancel_requested();
+    });
+    if (!quiet)
+      for (const EvalDataset& d : result.datasets)
+        fmt::print(stderr, "{}: {} HRDFs of {}x{}, peak {:g}\n", d.name, d.hrdfs, d.m1, d.m2, d.peak);
     fmt::print("Y plane, tau = {}, CEOB k = {}, K-SVD atoms = {}, {} precision{}", config.clusters, config.exemplars,
-               config.atoms, config.fp16 ? "fp16" : "float", format_sweep_table(rows));
-
-    if (object_report) {
-      for (const Dataset& d : datasets) {
-        if (d.planes != 3) {
-          fmt::print("\n{}: one plane only, no object report\n", d.name);
-          continue;
-        }
-        for (bool subsample : {false, true}) {
-          for (Method m : config.methods) {
-            if (g_cancel) return fail(130, "cancelled");
-            ObjectEncodeParams p;
-            p.method = m;
-            p.clusters = config.clusters;
-            p.options = {.seed = config.seed, .threads = config.threads, .round_to_fp16 = config.fp16};
-            const std::array<std::uint32_t, 3> t{32, 16, 16};
-            for (int plane = 0; plane < 3; ++plane) {
-              p.planes[plane].codec = sweep_params(m, t[plane], config, d.slf.peak);
-              p.planes[plane].subsample_2x = subsample && plane > 0;
-            }
-            fmt::print("\n{}", format_object_report(d.name + (subsample ? ", chroma 2x" : ""), m, encode_object(d.slf, p),
-                                                    raw_bytes_fp16(d.slf)));
-          }
-        }
-      }
-    }
-
+               config.atoms, config.fp16 ? "fp16" : "float", format_sweep_table(result.rows));
+    fmt::print("{}", result.object_report);
     if (!csv.empty()) {
-      write_sweep_csv(csv, rows);
+      try {
+        write_sweep_csv(csv, result.rows);
+      } catch (const std::runtime_error& e) {
+        return fail(ExitCode::io, e.what());
+      }
       if (!quiet) fmt::print(stderr, "wrote {}\n", csv);
     }
     return 0;
   } catch (const Cancelled&) {
-    if (!quiet) fmt::print(stderr, "\n");
-    return fail(130, "cancelled; no output written");
-  } catch (const std::invalid_argument& e) {
-    return fail(2, e.what());
-  } catch (const std::filesystem::filesystem_error& e) {
-    return fail(3, e.what());
-  } catch (const std::runtime_error& e) {
-    // Input files report as runtime_error with the path first; writing the CSV too.
-    const std::string what = e.what();
-    return fail(!csv.empty() && what.rfind(csv, 0) == 0 ? 3 : 1, what);
+    return fail(ExitCode::cancelled, "cancelled; no output written");
+  } catch (const CookError& e) {
+    return fail(static_cast<ExitCode>(e.kind()), e.what());
   } catch (const std::exception& e) {
-    return fail(4, fmt::format("internal error: {}", e.what()));
+    return fail(ExitCode::internal, fmt::format("internal error: {}", e.what()));
   }
 }

@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "slf/tool/tool.h"
 #include "slf/core/raw_slf.h"
 #include "slf/format/slf_reader.h"
 
@@ -24,16 +25,13 @@ namespace {
 using namespace slf;
 using nlohmann::ordered_json;
 
-constexpr int kExitOk = 0;
-constexpr int kExitInvalid = 1;
-constexpr int kExitArgs = 2;
-constexpr int kExitIo = 3;
+using slf::tools::ExitCode;
 
 int exit_code_for(const std::vector<Error>& errors) {
-  if (errors.empty()) return kExitOk;
+  if (errors.empty()) return static_cast<int>(ExitCode::success);
   for (const Error& e : errors)
-    if (e.code != static_cast<std::uint16_t>(Diag::io_error)) return kExitInvalid;
-  return kExitIo;
+    if (e.code != static_cast<std::uint16_t>(Diag::io_error)) return static_cast<int>(ExitCode::invalid_input);
+  return static_cast<int>(ExitCode::io);
 }
 
 ordered_json diagnostic_json(const Error& e) {
@@ -100,13 +98,13 @@ int info(const std::string& path, bool json) {
   auto opened = SlfFile::open(path);
   if (!opened) {
     fmt::print(stderr, "slf-info: error: {}\n", opened.error().message());
-    return opened.error().code == static_cast<std::uint16_t>(Diag::io_error) ? kExitIo : kExitInvalid;
+    return opened.error().code == static_cast<std::uint16_t>(Diag::io_error) ? static_cast<int>(ExitCode::io) : static_cast<int>(ExitCode::invalid_input);
   }
   const SlfFile& f = opened.value();
   auto loaded = load_asset(f);
   if (!loaded) {
     fmt::print(stderr, "slf-info: error: {}\n", loaded.error().message());
-    return kExitInvalid;
+    return static_cast<int>(ExitCode::invalid_input);
   }
   const SlfAsset& asset = loaded.value();
   const format::Header& h = f.header();
@@ -182,7 +180,7 @@ int info(const std::string& path, bool json) {
   }
   if (json) {
     fmt::print("{}\n", out.dump(2));
-    return kExitOk;
+    return static_cast<int>(ExitCode::success);
   }
 
   fmt::print("{}: .slf {}.{}, {} bytes, {} sections, {} object{}\n", path, h.major, h.minor, h.file_size, h.section_count,
@@ -220,7 +218,7 @@ int info(const std::string& path, bool json) {
                  sp.metrics.bytes, sp.metrics.psnr_eq5, sp.metrics.psnr, sp.metrics.rmse);
     }
   }
-  return kExitOk;
+  return static_cast<int>(ExitCode::success);
 }
 
 } // namespace
@@ -236,7 +234,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitArgs;
+    return static_cast<int>(code == 0 ? ExitCode::success : ExitCode::invalid_arguments);
   }
   return validate_only ? validate(path, json) : info(path, json);
 }

@@ -67,11 +67,6 @@ float max_texture_luminance(const Scene& scene, const TextureRef& ref) {
 
 } // namespace
 
-BakeCancelled::BakeCancelled(std::size_t done, std::size_t total)
-    : std::runtime_error("bake_slf: cancelled after " + std::to_string(done) + " of " + std::to_string(total) +
-                         " points"),
-      done_(done), total_(total) {}
-
 float light_peak_luminance(const Scene& scene) {
   float peak = 0.0f;
   for (const PunctualLight& l : scene.lights)
@@ -92,7 +87,7 @@ float light_peak_luminance(const Scene& scene) {
 }
 
 RawSlf bake_slf(const EmbreeScene& geometry, const Lights& lights, const ObjectSamples& samples,
-                const BakeParams& params, const BakeProgress& progress, BakeStats* stats) {
+                const BakeParams& params, const Progress& progress, BakeStats* stats) {
   check_params(params);
   const Scene& scene = geometry.scene();
   check_points(scene, samples);
@@ -139,13 +134,7 @@ RawSlf bake_slf(const EmbreeScene& geometry, const Lights& lights, const ObjectS
   };
   const auto report = [&] {
     const std::lock_guard lock(progress_mutex);
-    BakeProgressInfo info;
-    info.done = done.load();
-    info.total = n;
-    info.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (info.done > 0)
-      info.eta_s = info.elapsed_s * static_cast<double>(n - info.done) / static_cast<double>(info.done);
-    if (!progress(info)) stop.store(true);
+    if (!progress({"bake", samples.name, done.load(), n})) stop.store(true);
   };
 
   tbb::task_arena arena(params.threads > 0 ? params.threads : tbb::task_arena::automatic);
@@ -159,7 +148,7 @@ RawSlf bake_slf(const EmbreeScene& geometry, const Lights& lights, const ObjectS
       }
     });
   });
-  if (done.load() < n) throw BakeCancelled(done.load(), n);
+  if (done.load() < n) throw Cancelled("bake", done.load(), n);
   if (stats != nullptr) {
     *stats = {};
     for (const RayCounts& r : point_rays) {

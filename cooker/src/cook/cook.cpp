@@ -23,12 +23,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::string compose(const std::string& file, const std::string& where, const std::string& what) {
-  std::string s = file;
-  for (const std::string* part : {&where, &what})
-    if (!part->empty()) s += (s.empty() ? "" : ": ") + *part;
-  return s;
-}
 
 [[noreturn]] void bad_setting(const std::string& where, const std::string& what) {
   throw CookError(CookErrorKind::invalid_arguments, "settings", where, what);
@@ -108,16 +102,16 @@ struct ObjectWork {
 
 } // namespace
 
-CookError::CookError(CookErrorKind kind, std::string file, std::string where, std::string what)
-    : std::runtime_error(compose(file, where, what)), kind_(kind), file_(std::move(file)), where_(std::move(where)),
-      what_(std::move(what)) {}
-
 void check_cook_settings(const CookSettings& s) {
   if (s.methods.empty()) bad_setting("method", "no method given");
   for (std::size_t i = 0; i < s.methods.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (s.methods[i] == s.methods[j]) bad_setting("method", fmt::format("'{}' is given twice", method_name(s.methods[i])));
   if (s.output_dir.empty()) bad_setting("output", "no output folder given");
+  check_cook_values(s);
+}
+
+void check_cook_values(const CookSettings& s) {
   in_range<std::size_t>("clusters", s.clusters, 1, kMaxClusters);
   if (s.exemplars) in_range<std::uint32_t>("exemplars", *s.exemplars, 1, kMaxExemplars);
   if (s.sparsity) check_sparsity("sparsity", *s.sparsity);
@@ -146,7 +140,7 @@ namespace {
 // scene, the per-object work and the report. Each stage times itself into the report.
 class Cook {
 public:
-  Cook(const CookSettings& settings, const CookProgress& progress)
+  Cook(const CookSettings& settings, const Progress& progress)
       : s_(settings), progress_(progress), scene_file_(settings.scene.string()), cached_(!settings.cache_dir.empty()) {}
 
   CookReport run() {
@@ -171,7 +165,7 @@ private:
   };
 
   void step(const char* stage, const std::string& item, std::size_t done, std::size_t total) const {
-    if (progress_ && !progress_({stage, item, done, total})) throw CookCancelled();
+    if (progress_ && !progress_({stage, item, done, total})) throw Cancelled();
   }
   [[noreturn]] void object_error(const ObjectWork& w, const std::exception& e) const {
     throw CookError(CookErrorKind::invalid_arguments, scene_file_, fmt::format("object '{}'", w.samples.name), e.what());
@@ -266,11 +260,9 @@ private:
       ObjectWork& w = work_[o];
       const auto object_start = Clock::now();
       try {
-        w.raw = bake_slf(geometry, lights, w.samples, w.settings.bake, [&](const BakeProgressInfo& info) {
+        w.raw = bake_slf(geometry, lights, w.samples, w.settings.bake, [&](const ProgressInfo& info) {
           return !progress_ || progress_({"bake", w.samples.name, done + info.done, total});
         });
-      } catch (const BakeCancelled&) {
-        throw CookCancelled();
       } catch (const std::invalid_argument& e) {
         object_error(w, e);
       }
@@ -373,7 +365,7 @@ private:
         } catch (const std::logic_error& e) {
           throw CookError(CookErrorKind::internal, scene_file_, fmt::format("object '{}' {}", w.samples.name, method_name(method)),
                           e.what());
-        } catch (const CookCancelled&) {
+        } catch (const Cancelled&) {
           throw;
         } catch (const std::runtime_error& e) { // radiance beyond fp16: the scene's units
           throw CookError(CookErrorKind::invalid_input, scene_file_,
@@ -484,7 +476,7 @@ private:
   }
 
   const CookSettings& s_;
-  const CookProgress& progress_;
+  const Progress& progress_;
   const std::string scene_file_;
   const bool cached_;
   CookReport report_;
@@ -498,7 +490,7 @@ private:
 
 } // namespace
 
-CookReport cook_scene(const CookSettings& settings, const CookProgress& progress) {
+CookReport cook_scene(const CookSettings& settings, const Progress& progress) {
   check_cook_settings(settings);
   return Cook(settings, progress).run();
 }

@@ -37,11 +37,15 @@ public:
     return it == object_.end() ? nullptr : &*it;
   }
 
+  // An integer that fits T (the value's meaning is check_cook_values's to judge).
   template <class T>
-  std::optional<T> integer(const std::string& key, long long lo, long long hi) {
+  std::optional<T> integer(const std::string& key) {
     const json* v = find(key);
     if (!v) return std::nullopt;
-    return integer_value<T>(*v, key_path(key), lo, hi);
+    constexpr long long hi = std::numeric_limits<T>::max() > static_cast<unsigned long long>(std::numeric_limits<long long>::max())
+                                 ? std::numeric_limits<long long>::max()
+                                 : static_cast<long long>(std::numeric_limits<T>::max());
+    return integer_value<T>(*v, key_path(key), static_cast<long long>(std::numeric_limits<T>::min()), hi);
   }
   template <class T>
   T integer_value(const json& v, const std::string& where, long long lo, long long hi) const {
@@ -53,13 +57,11 @@ public:
     if (x < lo || x > hi) fail(where, fmt::format("{} is out of range [{}, {}]", x, lo, hi));
     return static_cast<T>(x);
   }
-  std::optional<double> number(const std::string& key, double lo, double hi) {
+  std::optional<double> number(const std::string& key) {
     const json* v = find(key);
     if (!v) return std::nullopt;
     if (!v->is_number()) fail(key_path(key), fmt::format("must be a number, not {}", v->dump()));
-    const double x = v->get<double>();
-    if (!(x >= lo && x <= hi)) fail(key_path(key), fmt::format("{} is out of range [{}, {}]", x, lo, hi));
-    return x;
+    return v->get<double>();
   }
   std::optional<bool> boolean(const std::string& key) {
     const json* v = find(key);
@@ -88,9 +90,9 @@ public:
     if (v->is_array()) {
       if (v->size() != 3) fail(key_path(key), fmt::format("needs 3 values (Y, Cb, Cr), has {}", v->size()));
       for (std::size_t p = 0; p < 3; ++p)
-        t[p] = integer_value<std::uint32_t>((*v)[p], fmt::format("{}[{}]", key_path(key), p), 1, kMaxSparsity);
+        t[p] = integer_value<std::uint32_t>((*v)[p], fmt::format("{}[{}]", key_path(key), p), 0, UINT32_MAX);
     } else {
-      t.fill(integer_value<std::uint32_t>(*v, key_path(key), 1, kMaxSparsity));
+      t.fill(integer_value<std::uint32_t>(*v, key_path(key), 0, UINT32_MAX));
     }
     return t;
   }
@@ -114,12 +116,12 @@ private:
 
 ObjectOverrides read_object(Reader& r) {
   ObjectOverrides o;
-  o.resolution = r.integer<int>("resolution", kMinPlacementResolution, kMaxPlacementResolution);
-  o.spp = r.integer<int>("spp", 1, kMaxSpp);
-  o.clusters = r.integer<std::size_t>("clusters", 1, static_cast<long long>(kMaxClusters));
-  o.exemplars = r.integer<std::uint32_t>("exemplars", 1, kMaxExemplars);
+  o.resolution = r.integer<int>("resolution");
+  o.spp = r.integer<int>("spp");
+  o.clusters = r.integer<std::size_t>("clusters");
+  o.exemplars = r.integer<std::uint32_t>("exemplars");
   o.sparsity = r.sparsity("sparsity");
-  o.epsilon = r.number("error", 0.0, 1.0);
+  o.epsilon = r.number("error");
   r.reject_unknown();
   return o;
 }
@@ -163,19 +165,19 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
       s.methods.push_back(c->method());
     }
   }
-  if (auto v = r.integer<std::size_t>("clusters", 1, static_cast<long long>(kMaxClusters))) s.clusters = *v;
-  if (auto v = r.integer<std::uint32_t>("exemplars", 1, kMaxExemplars)) s.exemplars = *v;
+  if (auto v = r.integer<std::size_t>("clusters")) s.clusters = *v;
+  if (auto v = r.integer<std::uint32_t>("exemplars")) s.exemplars = *v;
   if (auto v = r.sparsity("sparsity")) s.sparsity = *v;
-  if (auto v = r.number("error", 0.0, 1.0)) s.epsilon = *v;
+  if (auto v = r.number("error")) s.epsilon = *v;
   if (auto v = r.string("angular")) {
     const auto a = parse_angular(*v);
     if (!a) r.fail("angular", fmt::format("'{}' is not m1xm2 with 1..{} each", *v, kMaxAngular));
     s.bake.m1 = a->first;
     s.bake.m2 = a->second;
   }
-  if (auto v = r.integer<int>("resolution", kMinPlacementResolution, kMaxPlacementResolution)) s.placement.resolution = *v;
-  if (auto v = r.integer<int>("spp", 1, kMaxSpp)) s.bake.incident_samples = *v;
-  if (auto v = r.integer<int>("lod_levels", 1, kMaxLodLevels)) s.lod_levels = *v;
+  if (auto v = r.integer<int>("resolution")) s.placement.resolution = *v;
+  if (auto v = r.integer<int>("spp")) s.bake.incident_samples = *v;
+  if (auto v = r.integer<int>("lod_levels")) s.lod_levels = *v;
   if (auto v = r.boolean("chroma_subsample")) s.chroma_subsample = *v;
   if (auto v = r.string("placement")) {
     if (*v == "auto") s.placement.mode = PlacementMode::automatic;
@@ -198,8 +200,8 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
     }
     s.environment = env;
   }
-  if (auto v = r.integer<std::uint64_t>("seed", 0, std::numeric_limits<long long>::max())) s.seed = *v;
-  if (auto v = r.integer<int>("threads", 0, 1024)) s.threads = *v;
+  if (auto v = r.integer<std::uint64_t>("seed")) s.seed = *v;
+  if (auto v = r.integer<int>("threads")) s.threads = *v;
   if (auto v = r.path("cache")) s.cache_dir = *v;
   const auto output = r.path("output");
   const auto report = r.path("report");
@@ -214,6 +216,12 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
     }
   }
   r.reject_unknown();
+  // The values' meaning, by the one validator of cook settings, named by this file's keys.
+  try {
+    check_cook_values(s);
+  } catch (const CookError& e) {
+    throw CookError(e.kind(), file.string(), e.where(), e.what_only());
+  }
 }
 
 void load_cook_config(const fs::path& file, CookSettings& settings, CookCliConfig* cli) {

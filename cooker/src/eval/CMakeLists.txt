@@ -4,4 +4,5 @@ target_sources(slf_cooker PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/synthetic_fig4.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/npy_io.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/evaluation.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/evaluate.cpp
 )

@@ -30,7 +30,7 @@ CodecParams sweep_params(Method method, std::uint32_t coefficients, const SweepC
 }
 
 std::vector<SweepRow> run_sweep(const HrdfPlane& plane, double peak, const std::string& dataset, double roughness,
-                                const SweepConfig& config, const SweepProgress& progress) {
+                                const SweepConfig& config, const Progress& progress) {
   // Validate every row's parameters before any work, so a bad flag fails in milliseconds.
   for (Method m : config.methods)
     for (std::uint32_t c : config.coefficients) codec_for(m).check(sweep_params(m, c, config, peak), plane.m1, plane.m2);
@@ -56,7 +56,8 @@ std::vector<SweepRow> run_sweep(const HrdfPlane& plane, double peak, const std::
       row.mean_coefficients = static_cast<double>(e.coefficients.size()) / static_cast<double>(e.n());
       row.bytes = codec.byte_cost(e);
       rows.push_back(row);
-      if (progress && !progress(row, rows.size(), total)) throw Cancelled();
+      if (progress && !progress({"sweep", fmt::format("{} {}", method_name(row.method), row.coefficients), rows.size(), total}))
+        throw Cancelled("sweep", rows.size(), total);
     }
   }
   return rows;

@@ -42,7 +42,7 @@ PinholeCamera framing_camera(glm::vec3 lo, glm::vec3 hi, float vertical_fov) {
 }
 
 RgbImage render_view(const PathTracer& tracer, const PinholeCamera& camera, const RenderParams& params,
-                     const RenderProgress& progress) {
+                     const Progress& progress) {
   if (params.width < 1 || params.width > 16384 || params.height < 1 || params.height > 16384)
     throw std::invalid_argument(fmt::format("image size {}x{} is out of range [1, 16384] per side", params.width, params.height));
   if (params.spp < 1 || params.spp > (1 << 20))
@@ -91,11 +91,11 @@ RgbImage render_view(const PathTracer& tracer, const PinholeCamera& camera, cons
       const int done = ++rows_done;
       if (progress) {
         const std::lock_guard lock(progress_mutex);
-        if (!progress(done, params.height)) cancelled = true;
+        if (!progress({"render", {}, static_cast<std::size_t>(done), static_cast<std::size_t>(params.height)})) cancelled = true;
       }
     });
   });
-  if (cancelled) throw RenderCancelled();
+  if (cancelled) throw Cancelled("render");
   return image;
 }
 

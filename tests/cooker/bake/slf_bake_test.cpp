@@ -25,7 +25,7 @@ struct Rig {
   EmbreeScene geometry;
   Lights lights;
 
-  RawSlf bake(const ObjectSamples& samples, const BakeParams& params, const BakeProgress& progress = {}) const {
+  RawSlf bake(const ObjectSamples& samples, const BakeParams& params, const Progress& progress = {}) const {
     return bake_slf(geometry, lights, samples, params, progress);
   }
 };
@@ -282,8 +282,8 @@ TEST(SlfBakeProgress, ReachesTotalAndCancels) {
   p.incident_samples = 8;
   p.threads = 2;
 
-  std::vector<BakeProgressInfo> calls;
-  rig.bake(pts, p, [&](const BakeProgressInfo& info) {
+  std::vector<ProgressInfo> calls;
+  rig.bake(pts, p, [&](const ProgressInfo& info) {
     calls.push_back(info); // serialised by bake_slf
     return true;
   });
@@ -291,13 +291,14 @@ TEST(SlfBakeProgress, ReachesTotalAndCancels) {
   for (std::size_t i = 1; i < calls.size(); ++i) EXPECT_GE(calls[i].done, calls[i - 1].done);
   EXPECT_EQ(calls.back().done, 12u);
   EXPECT_EQ(calls.back().total, 12u);
-  EXPECT_EQ(calls.back().eta_s, 0.0);
+  EXPECT_EQ(calls.back().stage, "bake");
 
   p.threads = 1;
   try {
-    rig.bake(pts, p, [](const BakeProgressInfo& info) { return info.done < 3; });
-    FAIL() << "no BakeCancelled";
-  } catch (const BakeCancelled& e) {
+    rig.bake(pts, p, [](const ProgressInfo& info) { return info.done < 3; });
+    FAIL() << "no Cancelled";
+  } catch (const Cancelled& e) {
+    EXPECT_EQ(e.stage(), "bake");
     EXPECT_EQ(e.done(), 3u);
     EXPECT_EQ(e.total(), 12u);
   }

@@ -295,11 +295,11 @@ TEST_F(CookTest, FailuresAndCancelsLeaveExistingOutputsIntact) {
     // plane of clustering and encoding, after the first staged file.
     std::size_t reports = 0;
     EXPECT_THROW(cook_scene(changed,
-                            [&](const CookProgressInfo& p) {
+                            [&](const ProgressInfo& p) {
                               if (p.stage == stop && !p.item.empty()) ++reports;
                               return reports == 0;
                             }),
-                 CookCancelled)
+                 Cancelled)
         << stop;
     EXPECT_EQ(reports, 1u) << stop;
     EXPECT_EQ(bytes_of(dir_ / "out" / "scene.slf"), slf) << stop;

@@ -55,7 +55,12 @@ expect_cli(2 "nosuch.json: objects.Floor: no object of that name in the scene \\
 file(WRITE "${WORK_DIR}/broken.json" "{\"clusters\": 2,, }")
 expect_cli(2 "broken.json: byte [0-9]+: invalid JSON" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/a" --config "${WORK_DIR}/broken.json")
 file(WRITE "${WORK_DIR}/range.json" "{\"sparsity\": [6, 0, 3]}")
-expect_cli(2 "range.json: sparsity\\[1\\]: 0 is out of range" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/a" --config "${WORK_DIR}/range.json")
+expect_cli(2 "range.json: sparsity\\[1\\]: 0 is out of range \\[1, 65536\\]" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/a" --config "${WORK_DIR}/range.json")
+# Flags go through the same validator as the config: the same message, naming the flag.
+expect_cli(2 "command line: --sparsity\\[1\\]: 0 is out of range \\[1, 65536\\]" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/a" --sparsity 6,0,3)
+file(WRITE "${WORK_DIR}/lod.json" "{\"lod_levels\": 99}")
+expect_cli(2 "lod.json: lod_levels: 99 is out of range \\[1, 17\\]" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/a" --config "${WORK_DIR}/lod.json")
+expect_cli(2 "command line: --lod-levels: 99 is out of range \\[1, 17\\]" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/a" --lod-levels 99)
 expect_cli(3 "missing.json: cannot read" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/a" --config "${WORK_DIR}/missing.json")
 
 # Bad arguments and input: documented exit codes, existing outputs untouched.

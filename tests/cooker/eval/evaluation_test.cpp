@@ -69,10 +69,11 @@ TEST(Evaluation, ProgressCanCancel) {
   const HrdfPlane p = lobe_plane(30, 8, 8, 4);
   std::size_t calls = 0;
   EXPECT_THROW(run_sweep(p, 4.0, "lobes", -1.0, small_config(),
-                         [&](const SweepRow&, std::size_t done, std::size_t total) {
+                         [&](const ProgressInfo& p) {
                            ++calls;
-                           EXPECT_EQ(total, 8u);
-                           return done < 3;
+                           EXPECT_EQ(p.stage, "sweep");
+                           EXPECT_EQ(p.total, 8u);
+                           return p.done < 3;
                          }),
                Cancelled);
   EXPECT_EQ(calls, 3u);

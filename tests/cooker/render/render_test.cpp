@@ -80,8 +80,12 @@ TEST(Render, RejectsBadParametersAndCancels) {
   EXPECT_THROW(render_view(tracer, degenerate, {.width = 4, .height = 4, .spp = 1}), std::invalid_argument);
   int calls = 0;
   EXPECT_THROW(render_view(tracer, cam, {.width = 4, .height = 64, .spp = 1, .threads = 1},
-                           [&](int, int) { return ++calls < 3; }),
-               RenderCancelled);
+                           [&](const ProgressInfo& p) {
+                             EXPECT_EQ(p.stage, "render");
+                             EXPECT_EQ(p.total, 64u);
+                             return ++calls < 3;
+                           }),
+               Cancelled);
   EXPECT_LT(calls, 64);
   EXPECT_THROW(camera_from_scene(scene, 0), std::invalid_argument);
 }

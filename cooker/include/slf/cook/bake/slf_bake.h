@@ -35,6 +35,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "slf/cook/common/progress.h"
 #include "slf/cook/trace/embree_scene.h"
 #include "slf/cook/trace/lights.h"
 #include "slf/cook/place/sample_points.h"
@@ -71,33 +72,13 @@ struct BakeParams {
   int threads = 0;            // worker threads; 0 = TBB's default (all cores)
 };
 
-// Progress of a running bake: `done` of `total` points finished, wall time so far and a
-// linear estimate of the time left (0 until the first point is done).
-struct BakeProgressInfo {
-  std::size_t done = 0;
-  std::size_t total = 0;
-  double elapsed_s = 0.0;
-  double eta_s = 0.0;
-};
-
+// The bake's Progress (common/progress.h): stage "bake", `done` of `total` points finished.
 // Called after every finished point, possibly from a worker thread, but never from two threads
 // at once (a lock serialises the calls) and with non-decreasing `done`; unless the bake is
 // cancelled the last call has done == total. Return false to cancel: no new point starts, and
-// bake_slf throws BakeCancelled once the running points have finished (a false from the call
-// that reports the last point changes nothing: the bake is complete). It should be cheap:
-// workers wait for the lock while it runs.
-using BakeProgress = std::function<bool(const BakeProgressInfo&)>;
-
-// Thrown by bake_slf when the progress callback asked to stop.
-class BakeCancelled : public std::runtime_error {
-public:
-  BakeCancelled(std::size_t done, std::size_t total);
-  std::size_t done() const { return done_; }   // points that were finished
-  std::size_t total() const { return total_; }
-
-private:
-  std::size_t done_, total_;
-};
+// bake_slf throws Cancelled("bake", done, total) once the running points have finished (a
+// false from the call that reports the last point changes nothing: the bake is complete). It
+// should be cheap: workers wait for the lock while it runs.
 
 // Eq. 5's peak l (DESIGN.md): the largest emitted luminance (BT.709) of any light of the scene
 // that has a radiance: spherical lights (color * intensity / (pi r^2)), area lights (emission
@@ -118,11 +99,11 @@ struct BakeStats {
 // RawSlf::name = samples.name; RawSlf::peak = light_peak_luminance(scene), or, when that is
 // 0 (only delta lights), the largest baked Y value (1 if that is not positive either).
 // Throws std::invalid_argument for parameters outside their documented ranges or a sample
-// point that names no triangle of samples.mesh (with the point's index), BakeCancelled when
+// point that names no triangle of samples.mesh (with the point's index), Cancelled when
 // `progress` returned false, and passes on what the path tracer throws. `lights` must have
 // been built from `geometry`. When `stats` is given it receives the ray counts (summed per
 // point, so they do not depend on the thread count) and the time.
 RawSlf bake_slf(const EmbreeScene& geometry, const Lights& lights, const ObjectSamples& samples,
-                const BakeParams& params, const BakeProgress& progress = {}, BakeStats* stats = nullptr);
+                const BakeParams& params, const Progress& progress = {}, BakeStats* stats = nullptr);
 
 } // namespace slf::cook

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "slf/cook/common/cook_error.h"
+#include "slf/cook/common/progress.h"
 #include "slf/cook/encode/encode_object.h"
 #include "slf/cook/import/gltf_import.h"
 #include "slf/cook/measure/lod_metrics.h"
@@ -69,28 +71,14 @@ struct CookSettings {
   bool write_gltf = true; // also write the scene referencing the asset (docs/cook.md)
 };
 
-// What went wrong, for the exit code (docs/cook.md): the scene or a file it names is bad,
-// the settings are, or a file could not be read or written.
-enum class CookErrorKind { invalid_input = 1, invalid_arguments = 2, io = 3, internal = 4 };
-
-// Every failure of cook_scene, with the parts of "<file>: <where>: <what>": file is the scene,
-// the config or the output it concerns; where the element or setting ("object 'Floor'",
-// "objects.Floor.resolution"), empty when the whole file is meant.
-class CookError : public std::runtime_error {
-public:
-  CookError(CookErrorKind kind, std::string file, std::string where, std::string what);
-  CookErrorKind kind() const { return kind_; }
-  const std::string& file() const { return file_; }
-  const std::string& where() const { return where_; }
-  const std::string& what_only() const { return what_; }
-
-private:
-  CookErrorKind kind_;
-  std::string file_, where_, what_;
-};
-
-// Checks every scene-independent setting against the ranges above; throws CookError
-// (invalid_arguments) naming the setting. cook_scene calls it first.
+// Checks every value against the ranges above; throws CookError (invalid_arguments, file
+// "settings") whose where() is the setting's config key path ("clusters", "sparsity[1]",
+// "objects.Floor.resolution"). The one validator of cook settings: the JSON config reader and
+// slf-cook's flags both apply their values and then call it, each naming its own source (the
+// config file, or the flag), so a bad value gets the same message either way.
+void check_cook_values(const CookSettings& settings);
+// check_cook_values, and that the settings are complete (methods, output folder). cook_scene
+// calls it first.
 void check_cook_settings(const CookSettings& settings);
 
 struct CookObjectReport {
@@ -134,30 +122,20 @@ struct CookReport {
          encode_seconds = 0.0, write_seconds = 0.0, total_seconds = 0.0;
 };
 
-// Progress of one stage: "import", "place", "bake", "cluster", "encode", "write". done/total
-// count the stage's units (points for the bake; object-planes for clustering; object-method
-// pairs for encoding; files for writing); `item` names what is being worked on. Every stage
-// reports done = 0 first and done = total last. Return false to cancel: cook_scene throws
-// CookCancelled and writes nothing. Called on the cook's thread or, for the bake, from a
-// worker (never two at once).
-struct CookProgressInfo {
-  std::string stage;
-  std::string item;
-  std::size_t done = 0;
-  std::size_t total = 0;
-};
-using CookProgress = std::function<bool(const CookProgressInfo&)>;
-struct CookCancelled : std::runtime_error {
-  CookCancelled() : std::runtime_error("cancelled") {}
-};
+// The cook's Progress (common/progress.h), stage by stage: "import", "place", "bake",
+// "cluster", "encode", "write". done/total count the stage's units (points for the bake;
+// object-planes for clustering; object-method pairs for encoding; files for writing); `item`
+// names what is being worked on. Every stage reports done = 0 first and done = total last.
+// Return false to cancel: cook_scene throws Cancelled and writes nothing. Called on the cook's
+// thread or, for the bake, from a worker (never two at once).
 
 // Cooks settings.scene. Every output is staged (staged_file.h) and committed only after all of
 // them were written, so a failure or a cancel leaves existing outputs intact. With a cache
 // folder, a re-cook with unchanged bake inputs loads each object's RawSlf instead of baking,
 // and one with unchanged encoding inputs also loads its encodings instead of clustering and
 // encoding. Output bytes do not depend on settings.threads or on cache hits. Throws CookError
-// or CookCancelled.
-CookReport cook_scene(const CookSettings& settings, const CookProgress& progress = {});
+// or Cancelled.
+CookReport cook_scene(const CookSettings& settings, const Progress& progress = {});
 
 // The report as JSON text (slf-cook --report; docs/cook.md lists the fields).
 std::string cook_report_json(const CookReport& report);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "slf/cook/common/progress.h"
 #include "slf/cook/encode/codec_registry.h"
 #include "slf/cook/encode/encode_object.h"
 #include "slf/cook/measure/metrics.h"
@@ -41,11 +42,9 @@ struct SweepRow {
   double seconds = 0.0; // train + encode
 };
 
-// Called after each row; return false to cancel (run_sweep then throws Cancelled).
-using SweepProgress = std::function<bool(const SweepRow& row, std::size_t done, std::size_t total)>;
-struct Cancelled : std::runtime_error {
-  Cancelled() : std::runtime_error("cancelled") {}
-};
+// run_sweep's Progress (common/progress.h): stage "sweep", `done` of `total` rows, the row's
+// method and coefficient count as the item; return false to cancel (run_sweep then throws
+// Cancelled).
 
 // Maps "coefficients" to each method's parameters: CEOB t (k = exemplars), CPCA k, K-SVD
 // t (k = atoms), SH t basis functions. Throws std::invalid_argument for a count a method
@@ -53,7 +52,7 @@ struct Cancelled : std::runtime_error {
 CodecParams sweep_params(Method method, std::uint32_t coefficients, const SweepConfig& config, double peak);
 
 std::vector<SweepRow> run_sweep(const HrdfPlane& plane, double peak, const std::string& dataset, double roughness,
-                                const SweepConfig& config, const SweepProgress& progress = {});
+                                const SweepConfig& config, const Progress& progress = {});
 
 // "roughness,method,coefficients,psnr_eq5,psnr,bytes", one row each. Written to a
 // temporary file beside `path` and renamed into place, so a failed run leaves any existing

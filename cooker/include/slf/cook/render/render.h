@@ -9,6 +9,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "slf/cook/common/progress.h"
 #include "slf/cook/trace/path_tracer.h"
 #include "slf/cook/render/image_io.h"
 #include "slf/cook/import/scene.h"
@@ -37,17 +38,13 @@ struct RenderParams {
   int threads = 0; // 0: all cores; the image does not depend on it
 };
 
-// Called after each finished row from the calling thread's view of progress; return false to
-// cancel (render_view then throws RenderCancelled).
-using RenderProgress = std::function<bool(int rows_done, int rows_total)>;
-struct RenderCancelled : std::runtime_error {
-  RenderCancelled() : std::runtime_error("render cancelled") {}
-};
+// Progress (common/progress.h): stage "render", `done` of `total` rows, after each finished row,
+// from the calling thread; return false to cancel (render_view then throws Cancelled).
 
 // Renders linear radiance. Each pixel has its own random stream (derive_seed(seed, pixel)),
 // so the result is bit-identical for any thread count. Throws std::invalid_argument for a size
 // or spp out of range (1..16384 per side, 1..1048576 spp) or a degenerate camera.
 RgbImage render_view(const PathTracer& tracer, const PinholeCamera& camera, const RenderParams& params,
-                     const RenderProgress& progress = {});
+                     const Progress& progress = {});
 
 } // namespace slf::cook

@@ -1,4 +1,4 @@
-// Progress of long stages on stderr, shared by the command-line tools. On a terminal one line
+// Progress of long stages on stderr, shared by the command-line tools (tool.h). On a terminal one line
 // per stage is redrawn in place (at most 10 times a second): a bar, done/total, elapsed time,
 // an ETA and the item being worked on. Otherwise (logs, CI) plain lines: the start, every
 // 10 %, and the end of each stage, so a log stays short and still shows that work moves.

@@ -1,0 +1,32 @@
+#include "slf/tool/tool.h"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+namespace slf::tools {
+namespace {
+
+std::atomic<bool> g_cancel{false};
+
+extern "C" void on_cancel_signal(int) { g_cancel.store(true); }
+
+} // namespace
+
+int fail(std::string_view tool, ExitCode code, std::string_view what) {
+  fmt::print(stderr, "{}: error: {}\n", tool, what);
+  return static_cast<int>(code);
+}
+
+void warn(std::string_view tool, std::string_view what) { fmt::print(stderr, "{}: warning: {}\n", tool, what); }
+
+void install_cancel_handler() {
+  std::signal(SIGINT, on_cancel_signal);
+  std::signal(SIGTERM, on_cancel_signal);
+}
+
+bool cancel_requested() { return g_cancel.load(); }
+
+} // namespace slf::tools
