@@ -11,3 +11,16 @@ add_executable(slf-bake-bench bake_bench.cpp)
 target_link_libraries(slf-bake-bench PRIVATE slf::cooker embree TBB::tbb CLI11::CLI11 fmt::fmt)
 slf_target_defaults(slf-bake-bench)
 target_compile_options(slf-bake-bench PRIVATE -Wno-conversion -Wno-shadow)
+target_compile_definitions(slf-bake-bench PRIVATE SLF_DUCK_GLTF="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples/Duck/glTF/Duck.gltf")
+
+# Measurements that print a table (docs/bake.md "Measurement", docs/format.md "Measured sizes").
+add_executable(slf-bake-speedup-bench bake_speedup_bench.cpp)
+target_include_directories(slf-bake-speedup-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests) # the test scenes
+target_link_libraries(slf-bake-speedup-bench PRIVATE slf::cooker embree TBB::tbb fmt::fmt)
+slf_target_defaults(slf-bake-speedup-bench)
+target_compile_options(slf-bake-speedup-bench PRIVATE -Wno-conversion -Wno-shadow)
+
+add_executable(slf-format-bench format_bench.cpp)
+target_link_libraries(slf-format-bench PRIVATE slf::cooker fmt::fmt)
+slf_target_defaults(slf-format-bench)
+target_compile_options(slf-format-bench PRIVATE -Wno-conversion -Wno-shadow)

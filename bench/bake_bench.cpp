@@ -316,7 +316,7 @@ struct Options {
   int ref_strata = 4;
   std::size_t raw_rays = 1 << 21;
   double alpha = 0.05;
-  std::string duck = "/work/shared/data/gltf-samples/Duck/glTF/Duck.gltf";
+  std::string duck = SLF_DUCK_GLTF; // the sample in tests/data/gltf-samples
   bool skip_duck = false;
   std::string only; // "per_direction" or "shared_incident": only those runs, no reference (profiling)
 };

@@ -32,9 +32,11 @@ add_executable(slf_cooker_tests
   cooker/eval/synthetic_fig4_test.cpp
   cooker/eval/npy_io_test.cpp
   cooker/eval/evaluation_test.cpp
+  cooker/eval/quality_pin_test.cpp
 )
 target_include_directories(slf_cooker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(slf_cooker_tests PRIVATE slf::cooker TBB::tbb GTest::gtest_main)
+target_compile_definitions(slf_cooker_tests PRIVATE SLF_QUALITY_TABLE="${CMAKE_CURRENT_SOURCE_DIR}/data/quality_table.csv")
 slf_target_defaults(slf_cooker_tests)
 target_compile_options(slf_cooker_tests PRIVATE -Wno-conversion -Wno-shadow)
 
@@ -53,5 +55,10 @@ add_test(NAME slf_eval_cli COMMAND ${CMAKE_COMMAND}
   -DSLF_EVAL=$<TARGET_FILE:slf-eval> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_eval_cli
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cooker/eval/slf_eval_cli_test.cmake)
 set_tests_properties(slf_eval_cli PROPERTIES LABELS cli)
+
+# Quality pinned by a checked-in table (cooker/eval/quality_pin_test.cpp; scripts/pin-quality
+# regenerates it).
+add_test(NAME quality.sweep COMMAND slf_cooker_tests --gtest_also_run_disabled_tests --gtest_filter=QualityPin.*)
+set_tests_properties(quality.sweep PROPERTIES LABELS quality TIMEOUT 300)
 
 add_subdirectory(fuzz)

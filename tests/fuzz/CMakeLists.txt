@@ -55,7 +55,7 @@ elseif(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 if(SLF_FUZZ_BINARY)
-add_test(NAME fuzz.seeds COMMAND slf_runtime_tests --gtest_filter=SlfFuzzSeeds.*)
+add_test(NAME fuzz.seeds COMMAND slf_runtime_tests --gtest_also_run_disabled_tests --gtest_filter=SlfFuzzSeeds.*)
 set_tests_properties(fuzz.seeds PROPERTIES LABELS fuzz ENVIRONMENT SLF_FUZZ_CORPUS=${SLF_FUZZ_CORPUS}
                      FIXTURES_SETUP slf_fuzz_corpus)
 add_test(NAME fuzz.reader COMMAND ${SLF_FUZZ_BINARY} -max_total_time=15 -rss_limit_mb=1024 -timeout=10

@@ -1,7 +1,6 @@
 # Tests of the SLF bake (suites SlfBake*).
 set(SLF_BAKE_TEST_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/slf_bake_test.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/slf_bake_speedup_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/raw_slf_cache_test.cpp
 )
 target_sources(slf_cooker_tests PRIVATE ${SLF_BAKE_TEST_SOURCES})

@@ -18,11 +18,17 @@ TEST(Random, SameSeedSameStreamDifferentSeedDifferentStream) {
 }
 
 TEST(Random, GoldenValuesPinTheStream) {
-  // The cooker promises identical output across platforms for a seed: pin the generator.
+  // The cooker promises identical output across platforms for a seed: pin the generator with
+  // literal values (recorded once from this implementation; a change to xoshiro256**, its
+  // seeding, the uniform or normal transforms, below() or derive_seed shows up here).
   Rng r(1);
-  const std::uint64_t first = r.next();
-  Rng again(1);
-  EXPECT_EQ(again.next(), first);
+  EXPECT_EQ(r.next(), 0xB3F2AF6D0FC710C5ull);
+  EXPECT_EQ(r.next(), 0x853B559647364CEAull);
+  EXPECT_EQ(r.next(), 0x92F89756082A4514ull);
+  EXPECT_EQ(r.uniform(), 0.39132860204190445);
+  EXPECT_EQ(r.normal(), 0.95829714609573535);
+  EXPECT_EQ(r.below(1000), 286u);
+  EXPECT_EQ(derive_seed(1, 2, 3), 0xA236022F19FE209Eull);
   std::uint64_t s = 0;
   EXPECT_EQ(splitmix64(s), 0xE220A8397B1DCDAFull); // splitmix64's published first output for 0
 }

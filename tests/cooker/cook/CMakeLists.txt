@@ -1,7 +1,7 @@
 add_test(NAME slf_cook_cli COMMAND ${CMAKE_COMMAND}
   -DSLF_COOK=$<TARGET_FILE:slf-cook> -DSLF_INFO=$<TARGET_FILE:slf-info>
   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_cook_cli
-  -DSAMPLES=${CMAKE_SOURCE_DIR}/../shared/data/gltf-samples -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -DSAMPLES=${PROJECT_SOURCE_DIR}/tests/data/gltf-samples -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/slf_cook_cli_test.cmake)
 set_tests_properties(slf_cook_cli PROPERTIES LABELS cli)
 

@@ -7,8 +7,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/../../cli_expect.cmake)
 
 set(scene "${SAMPLES}/BoxTextured/glTF/BoxTextured.gltf")
 if(NOT EXISTS "${scene}")
-  message(STATUS "skipped: ${scene} not found (the shared samples sit beside the repository)")
-  return()
+  message(FATAL_ERROR "${scene} not found: the samples are part of the repository (tests/data/gltf-samples)")
 endif()
 set(common --resolution 8 --angular 16x8 --spp 16 --clusters 4 --exemplars 4 --sparsity 8,4,4 --quiet)
 

@@ -1,9 +1,9 @@
-# glTF import tests (suites Gltf*). The sample models live in the shared data folder beside
-# the repository (../shared, in CI too); tests that need them skip when it is missing.
+# glTF import tests (suites Gltf*). The third-party sample models are in the repository
+# (tests/data/gltf-samples, with their licences), so every test runs from a fresh clone.
 target_sources(slf_cooker_tests PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_samples_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_geometry_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_hostile_test.cpp
 )
 target_compile_definitions(slf_cooker_tests PRIVATE
-  SLF_GLTF_SAMPLES="${CMAKE_SOURCE_DIR}/../shared/data/gltf-samples")
+  SLF_GLTF_SAMPLES="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples")

@@ -76,7 +76,6 @@ TEST_F(GltfHostile, MissingBufferFile) {
 }
 
 TEST_F(GltfHostile, GlbTruncatedAndBadMagic) {
-  SLF_REQUIRE_SAMPLES();
   std::vector<unsigned char> glb = read_bytes(samples_dir() / "Box/glTF-Binary/Box.glb");
   ASSERT_GT(glb.size(), 100u);
   std::vector<unsigned char> half(glb.begin(), glb.begin() + static_cast<std::ptrdiff_t>(glb.size() / 2));

@@ -22,7 +22,6 @@ using namespace slf::cook::testing;
 
 // Main files of the sample collection (README.md's table), relative to the samples folder.
 const char* const kSampleFiles[] = {
-    "Avocado/glTF-Draco/Avocado.gltf",
     "Box/glTF/Box.gltf",
     "Box/glTF-Binary/Box.glb",
     "Box/glTF-Draco/Box.gltf",
@@ -99,7 +98,6 @@ void expect_valid(const Scene& s) {
 class GltfSampleFile : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(GltfSampleFile, Imports) {
-  SLF_REQUIRE_SAMPLES();
   const fs::path path = samples_dir() / GetParam();
   const auto start = std::chrono::steady_clock::now();
   const Scene s = import_gltf(path);
@@ -147,7 +145,6 @@ Geometry geometry(const Scene& s) {
 }
 
 TEST(GltfSamples, BoxVariantsHaveTheSameGeometry) {
-  SLF_REQUIRE_SAMPLES();
   const Geometry plain = geometry(import_gltf(samples_dir() / "Box/glTF/Box.gltf"));
   ASSERT_EQ(plain.triangles.size(), 12u);
   // Draco quantizes positions (Box: 11 bits over a unit cube, i.e. ~5e-4); exact elsewhere.
@@ -176,7 +173,6 @@ TEST(GltfSamples, BoxVariantsHaveTheSameGeometry) {
 }
 
 TEST(GltfSamples, DuckDracoMatchesPlain) {
-  SLF_REQUIRE_SAMPLES();
   const Geometry plain = geometry(import_gltf(samples_dir() / "Duck/glTF/Duck.gltf"));
   const Geometry draco = geometry(import_gltf(samples_dir() / "Duck/glTF-Draco/Duck.gltf"));
   EXPECT_EQ(draco.triangles.size(), plain.triangles.size());
@@ -194,7 +190,6 @@ TEST(GltfSamples, DuckDracoMatchesPlain) {
 // TANGENT is +dP/du of TEXCOORD_0 on three faces and -dP/du on the other three, with w = +1
 // everywhere, so it is no reference for either convention.)
 TEST(GltfSamples, GeneratedTangentsAgreeWithFileTangents) {
-  SLF_REQUIRE_SAMPLES();
   for (const char* file : {"Cube/glTF/Cube.gltf", "Suzanne/glTF/Suzanne.gltf"}) {
     SCOPED_TRACE(file);
     const fs::path path = samples_dir() / file;
@@ -234,7 +229,6 @@ TEST(GltfSamples, GeneratedTangentsAgreeWithFileTangents) {
 }
 
 TEST(GltfSamples, SphereLightsHasPunctualLights) {
-  SLF_REQUIRE_SAMPLES();
   const Scene s = import_gltf(samples_dir() / "SphereLights/glTF/sphere_lights.gltf");
   EXPECT_EQ(s.lights.size(), 4u);
   EXPECT_FALSE(s.environment.is_default_sky);
@@ -246,7 +240,6 @@ TEST(GltfSamples, SphereLightsHasPunctualLights) {
 }
 
 TEST(GltfSamples, EmissiveStrengthGivesAreaLights) {
-  SLF_REQUIRE_SAMPLES();
   const Scene s = import_gltf(samples_dir() / "EmissiveStrengthTest/glTF/EmissiveStrengthTest.gltf");
   ASSERT_FALSE(s.area_lights.empty());
   float strongest = 0.0f;
@@ -260,7 +253,6 @@ TEST(GltfSamples, EmissiveStrengthGivesAreaLights) {
 }
 
 TEST(GltfSamples, UnlitSceneGetsTheDefaultSky) {
-  SLF_REQUIRE_SAMPLES();
   const Scene s = import_gltf(samples_dir() / "Box/glTF/Box.gltf");
   EXPECT_TRUE(s.environment.is_default_sky);
   EXPECT_EQ(s.environment.kind, Environment::Kind::constant);
@@ -276,7 +268,6 @@ TEST(GltfSamples, UnlitSceneGetsTheDefaultSky) {
 }
 
 TEST(GltfSamples, CamerasArePlacedByTheirNodes) {
-  SLF_REQUIRE_SAMPLES();
   const Scene s = import_gltf(samples_dir() / "Cameras/glTF/Cameras.gltf");
   ASSERT_EQ(s.cameras.size(), 2u);
   bool perspective = false, ortho = false;
@@ -290,7 +281,6 @@ TEST(GltfSamples, CamerasArePlacedByTheirNodes) {
 }
 
 TEST(GltfSamples, TexturedBoxDecodesItsImage) {
-  SLF_REQUIRE_SAMPLES();
   const Scene s = import_gltf(samples_dir() / "BoxTextured/glTF-Binary/BoxTextured.glb");
   ASSERT_EQ(s.images.size(), 1u);
   EXPECT_GT(s.images[0].width, 0);

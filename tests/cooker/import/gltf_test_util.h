@@ -23,15 +23,10 @@ using nlohmann::json;
 
 inline constexpr int kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kUInt = 5125, kFloat = 5126;
 
-// The shared sample models (tests/cooker/import/CMakeLists.txt passes the folder).
+// The third-party sample models, tests/data/gltf-samples (tests/cooker/import/CMakeLists.txt
+// passes the folder).
 inline fs::path samples_dir() { return fs::path(SLF_GLTF_SAMPLES); }
 
-#define SLF_REQUIRE_SAMPLES()                                                                         \
-  do {                                                                                                \
-    if (!std::filesystem::is_directory(::slf::cook::testing::samples_dir()))                          \
-      GTEST_SKIP() << "glTF samples not found at " << ::slf::cook::testing::samples_dir()             \
-                   << " (expected ../shared/data/gltf-samples beside the repository)";                \
-  } while (0)
 
 class TempDirTest : public ::testing::Test {
 protected:

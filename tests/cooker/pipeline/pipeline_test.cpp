@@ -24,7 +24,7 @@ namespace {
 TEST(Pipeline, BoxTexturedCooksToAnAssetThatDecodesAsMeasured) {
   const std::filesystem::path gltf =
       std::filesystem::path(SLF_GLTF_SAMPLES) / "BoxTextured" / "glTF" / "BoxTextured.gltf";
-  if (!std::filesystem::exists(gltf)) GTEST_SKIP() << gltf << " not found (the shared samples sit beside the repo)";
+  ASSERT_TRUE(std::filesystem::exists(gltf)) << gltf << ": the samples are part of the repository";
 
   const Scene scene = import_gltf(gltf);
   ASSERT_EQ(scene.meshes.size(), 1u);

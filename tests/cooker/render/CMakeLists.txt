@@ -2,6 +2,6 @@ target_sources(slf_cooker_tests PRIVATE render_test.cpp)
 
 add_test(NAME slf_render_cli COMMAND ${CMAKE_COMMAND}
   -DSLF_RENDER=$<TARGET_FILE:slf-render> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_render_cli
-  -DSAMPLES=${CMAKE_SOURCE_DIR}/../shared/data/gltf-samples
+  -DSAMPLES=${PROJECT_SOURCE_DIR}/tests/data/gltf-samples
   -P ${CMAKE_CURRENT_SOURCE_DIR}/slf_render_cli_test.cmake)
 set_tests_properties(slf_render_cli PROPERTIES LABELS cli)

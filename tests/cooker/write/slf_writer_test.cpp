@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <csignal>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "slf/cook/encode/codec_registry.h"
@@ -313,25 +315,31 @@ TEST(SlfWriterAtomic, RenameOntoADirectoryLeavesItIntact) {
   EXPECT_EQ(entries(dir), 1u) << "the temporary is removed";
 }
 
-TEST(SlfWriterAtomic, UnwritableFolderLeavesTheExistingFileIntact) {
-  const auto dir = work_dir("atomic_readonly");
+// A write that fails part-way (here: the file-size limit, as a full disk would) leaves the
+// existing file whole and no temporary behind. The limit stops root as well as anyone, unlike
+// a read-only folder, so this runs in CI too.
+TEST(SlfWriterAtomic, AFailedWriteLeavesTheExistingFileIntact) {
+  const auto dir = work_dir("atomic_full");
   const auto path = dir / "a.slf";
   std::ofstream(path) << "old contents";
-  std::filesystem::permissions(dir, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
-  const bool root = ::geteuid() == 0; // root ignores the permission: the write then succeeds
-  if (!root) {
-    try {
-      write_slf(path, tiny_asset());
-      ADD_FAILURE() << "expected std::runtime_error";
-    } catch (const std::runtime_error& e) {
-      EXPECT_EQ(std::string(e.what()).rfind(path.string() + ": cannot create a temporary file", 0), 0u) << e.what();
-    }
-    EXPECT_EQ(read_file(path), "old contents");
-    EXPECT_EQ(entries(dir), 1u);
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN); // write() then fails with EFBIG
+  rlimit tiny = saved;
+  tiny.rlim_cur = 64; // smaller than any asset
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &tiny), 0);
+  std::string error;
+  try {
+    write_slf(path, tiny_asset());
+  } catch (const std::runtime_error& e) {
+    error = e.what();
   }
-  std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(error.rfind(path.string() + ": cannot write", 0), 0u) << error;
+  EXPECT_EQ(read_file(path), "old contents");
+  EXPECT_EQ(entries(dir), 1u) << "the temporary is removed";
   EXPECT_THROW(write_slf(dir / "missing" / "a.slf", tiny_asset()), std::runtime_error);
-  if (root) GTEST_SKIP() << "running as root: the permission case cannot fail";
 }
 
 TEST(SlfWriterAtomic, InvalidAssetTouchesNothing) {
@@ -343,41 +351,6 @@ TEST(SlfWriterAtomic, InvalidAssetTouchesNothing) {
   EXPECT_THROW(write_slf(path, a), std::invalid_argument);
   EXPECT_EQ(read_file(path), "old contents");
   EXPECT_EQ(entries(dir), 1u);
-}
-
-// The numbers in docs/format.md ("Measured sizes"): a Figure 4 object (make_fig4_sphere
-// defaults: 1024 HRDFs, 32x16) encoded with CEOB and CPCA at the paper's per-plane settings,
-// each section type's bytes stored raw vs zstd. Slow (seconds): run by hand with
-//   slf_cooker_tests --gtest_also_run_disabled_tests --gtest_filter=SlfMeasure.*
-TEST(SlfMeasure, DISABLED_Fig4SectionSizes) {
-  const RawSlf slf = make_fig4_sphere({});
-  for (Method method : {Method::ceob, Method::cpca}) {
-    ObjectEncodeParams params;
-    params.method = method;
-    if (method == Method::cpca)
-      for (auto& p : params.planes) p.codec.k = p.codec.t; // CPCA: t components, as at equal coefficients
-    const EncodedObject e = encode_object(slf, params);
-    SlfAsset asset;
-    asset.objects.push_back(make_slf_object(slf.name, e, params, {PlacementKind::vertex, 0, 0, slf.n, 0, {}}, {32, 16, 0, 1, slf.peak}));
-    const auto raw = serialize_slf(asset, {.compression = SectionCompression::none});
-    const auto z = serialize_slf(asset, {.compression = SectionCompression::zstd});
-    const auto aut = serialize_slf(asset);
-    auto fr = SlfFile::from_bytes(raw, "raw");
-    auto fz = SlfFile::from_bytes(z, "zstd");
-    ASSERT_TRUE(fr && fz);
-    std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> by_type;
-    for (std::size_t i = 0; i < fr.value().sections().size(); ++i) {
-      auto& t = by_type[std::string(format::section_type_name(fr.value().sections()[i].type))];
-      t.first += fr.value().sections()[i].stored_size;
-      t.second += fz.value().sections()[i].stored_size;
-    }
-    fmt::print("{} (codec byte_cost {} = {} + {} + {}; fp16 raw HRDFs {}; PSNR Eq.5 Y {:.2f}):\n", method_name(method),
-               e.total_bytes(), e.bytes[0], e.bytes[1], e.bytes[2], raw_bytes_fp16(slf), e.metrics[0].psnr_eq5);
-    for (const auto& [name, sz] : by_type)
-      fmt::print("  {:<20} raw {:>8}  zstd {:>8}  ({:+.1f}%)\n", name, sz.first, sz.second,
-                 sz.first ? 100.0 * (static_cast<double>(sz.second) - static_cast<double>(sz.first)) / static_cast<double>(sz.first) : 0.0);
-    fmt::print("  file: none {}  zstd {}  automatic {}\n", raw.size(), z.size(), aut.size());
-  }
 }
 
 } // namespace

@@ -499,10 +499,11 @@ namespace {
 
 // The fuzzer's seed corpus (tests/fuzz, CTest fuzz.seeds): the goldens and a few variants that
 // reach deeper paths (an unknown section, a newer minor version, a 1.0 file without a sample
-// lookup, a vertex placement's lookup). Skipped unless asked for.
-TEST(SlfFuzzSeeds, Write) {
+// lookup, a vertex placement's lookup). Disabled in the unit run: CTest's fuzz.seeds runs it
+// (--gtest_also_run_disabled_tests) with SLF_FUZZ_CORPUS set.
+TEST(SlfFuzzSeeds, DISABLED_Write) {
   const char* dir = std::getenv("SLF_FUZZ_CORPUS");
-  if (!dir) GTEST_SKIP() << "SLF_FUZZ_CORPUS not set";
+  ASSERT_NE(dir, nullptr) << "SLF_FUZZ_CORPUS not set (CTest's fuzz.seeds sets it)";
   std::filesystem::create_directories(dir);
   auto write = [&](const std::string& name, const std::vector<std::byte>& bytes) {
     std::ofstream(std::filesystem::path(dir) / name, std::ios::binary)

@@ -1,5 +1,4 @@
-// A measurement, not a timed test (disabled; run it with
-//   slf_cooker_tests --gtest_also_run_disabled_tests --gtest_filter='SlfBakeSpeedup*'):
+// slf-bake-speedup-bench: a measurement, not a test (build/bench/slf-bake-speedup-bench):
 // bake time of the shared-incident estimator against the per-direction path tracer at about
 // equal RMSE against a high-sample reference, on small glossy scenes (a GGX floor, alpha 0.2 and
 // 0.05, with a spherical light: open, with a Lambert wall and a dim sky, and closed inside a
@@ -10,8 +9,6 @@
 #include <numbers>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "cooker/trace/bake_test_scenes.h"
 #include "slf/cook/bake/slf_bake.h"
@@ -91,7 +88,7 @@ std::pair<RawSlf, double> timed_bake(const Rig& rig, const ObjectSamples& pts, c
   return {std::move(slf), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
-TEST(SlfBakeSpeedup, DISABLED_SharedIncidentVsPerDirectionAtEqualRmse) {
+void measure() {
   const std::vector<std::pair<float, bool>> cases{{0.2f, false}, {0.05f, false}, {0.2f, true}, {0.6f, true}};
   for (const auto& [alpha, closed] : cases) {
     const Rig rig(glossy_scene(alpha, closed));
@@ -130,3 +127,8 @@ TEST(SlfBakeSpeedup, DISABLED_SharedIncidentVsPerDirectionAtEqualRmse) {
 
 } // namespace
 } // namespace slf::cook
+
+int main() {
+  slf::cook::measure();
+  return 0;
+}
