@@ -5,3 +5,5 @@ foreach(tool slf-eval slf-cook slf-render)
   target_link_libraries(${tool} PRIVATE slf::cooker slf::tool CLI11::CLI11 fmt::fmt)
   slf_target_defaults(${tool})
 endforeach()
+# The documented paths (README): build/cooker/slf-cook, build/cooker/slf-render, build/cooker/slf-eval.
+set_target_properties(slf-eval slf-cook slf-render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/cooker)

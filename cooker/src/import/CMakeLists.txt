@@ -11,6 +11,7 @@ pkg_check_modules(TINYGLTF REQUIRED tinygltf)
 find_package(nlohmann_json 3 REQUIRED)
 
 target_sources(slf_cooker PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/camera.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_import.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/import_materials.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/import_primitives.cpp

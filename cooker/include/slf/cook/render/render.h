@@ -12,23 +12,10 @@
 #include "slf/cook/common/progress.h"
 #include "slf/cook/trace/path_tracer.h"
 #include "slf/cook/render/image_io.h"
+#include "slf/cook/import/camera.h"
 #include "slf/cook/import/scene.h"
 
 namespace slf::cook {
-
-struct PinholeCamera {
-  glm::vec3 position{0.0f, 0.0f, 5.0f};
-  glm::vec3 look_at{0.0f};
-  glm::vec3 up{0.0f, 1.0f, 0.0f};
-  float vertical_fov = 0.7853982f; // radians
-};
-
-// The scene's glTF camera `index` (perspective only; its yfov, position and orientation).
-// Throws std::invalid_argument naming the index when it does not exist or is orthographic.
-PinholeCamera camera_from_scene(const Scene& scene, int index);
-// A camera that frames the scene's bounds from the front-right-above diagonal (+x, +y, +z),
-// for scenes without cameras.
-PinholeCamera framing_camera(glm::vec3 bounds_lo, glm::vec3 bounds_hi, float vertical_fov = 0.7853982f);
 
 struct RenderParams {
   int width = 512;
