@@ -1,0 +1,1 @@
+# slf-view: the GL viewer of cooked scenes (built in the next step).
