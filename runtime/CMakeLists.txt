@@ -37,3 +37,4 @@ target_link_libraries(slf_runtime PUBLIC glm::glm PRIVATE fmt::fmt PkgConfig::sl
 slf_target_defaults(slf_runtime)
 
 add_subdirectory(tools)
+add_subdirectory(gl)

@@ -43,6 +43,7 @@ target_compile_options(slf_cooker_tests PRIVATE -Wno-conversion -Wno-shadow)
 # Folders with their own data, dependencies or CLI tests. runtime/format adds to both
 # executables, so it comes after them.
 add_subdirectory(runtime/format)
+add_subdirectory(runtime/gl)
 foreach(stage import place trace bake write pipeline render cook)
   add_subdirectory(cooker/${stage})
 endforeach()

@@ -86,15 +86,32 @@ const ShaderFile* find_shader(std::string_view path) {
 GlResult<AssembledShader> assemble_shader(std::string_view path, const std::vector<std::string>& defines) {
   const ShaderFile* entry = find_shader(path);
   if (entry == nullptr) return GlResult<AssembledShader>::failure(fmt::format("shaders/{}: no such shader", path));
-  const std::size_t eol = entry->source.find('\n');
-  const std::string_view first = entry->source.substr(0, eol);
-  if (first.rfind("#version", 0) != 0)
-    return GlResult<AssembledShader>::failure(fmt::format("shaders/{}:1: an entry point must start with #version", path));
+  // The #version line comes first in the assembled source; only comments and blank lines may
+  // precede it in the file (they are dropped: the #line directive keeps line numbers right).
+  std::size_t start = 0;
+  int line_no = 0;
+  std::string_view version;
+  while (start < entry->source.size()) {
+    std::size_t eol = entry->source.find('\n', start);
+    if (eol == std::string_view::npos) eol = entry->source.size();
+    const std::string_view line = entry->source.substr(start, eol - start);
+    ++line_no;
+    const std::size_t text = line.find_first_not_of(" \t");
+    if (text != std::string_view::npos && line.compare(text, 8, "#version") == 0) {
+      version = line;
+      break;
+    }
+    if (text != std::string_view::npos && line.compare(text, 2, "//") != 0)
+      return GlResult<AssembledShader>::failure(
+          fmt::format("shaders/{}:{}: an entry point must start with #version (only comments before it)", path, line_no));
+    start = eol + 1;
+  }
+  if (version.empty()) return GlResult<AssembledShader>::failure(fmt::format("shaders/{}: no #version line", path));
   Assembler a;
-  a.out.source.append(first).push_back('\n');
+  a.out.source.append(version).push_back('\n');
   for (const std::string& d : defines) a.out.source += "#define " + d + "\n";
   a.done.insert(std::string(path));
-  if (!a.append(*entry, 2)) return GlResult<AssembledShader>::failure(a.error);
+  if (!a.append(*entry, line_no + 1)) return GlResult<AssembledShader>::failure(a.error);
   return std::move(a.out);
 }
 

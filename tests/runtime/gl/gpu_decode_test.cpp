@@ -14,6 +14,7 @@
 #include "gl_test_util.h"
 #include "slf/cook/encode/codec_registry.h"
 #include "slf/cook/encode/encode_plane.h"
+#include "slf/core/lod.h"
 #include "slf/decode/decode.h"
 #include "slf/gl/gpu_object.h"
 #include "slf/gl/material.h"

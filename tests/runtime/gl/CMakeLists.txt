@@ -1,0 +1,14 @@
+# Tests of the GPU runtime (slf_runtime_gl). The GL ones render headless through EGL on Mesa's
+# llvmpipe in CI (install-deps installs it); they may skip only where no OpenGL 4.5 core
+# context can be made, and scripts/check-skips fails CI then. Shader compile checks need no GL.
+find_program(SLF_GLSLANG_VALIDATOR glslangValidator REQUIRED)
+add_executable(slf_runtime_gl_tests
+  shader_compile_test.cpp
+  gpu_decode_test.cpp
+)
+target_include_directories(slf_runtime_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(slf_runtime_gl_tests PRIVATE slf::runtime_gl slf::cooker GTest::gtest_main)
+target_compile_definitions(slf_runtime_gl_tests PRIVATE SLF_GLSLANG="${SLF_GLSLANG_VALIDATOR}")
+slf_target_defaults(slf_runtime_gl_tests)
+target_compile_options(slf_runtime_gl_tests PRIVATE -Wno-conversion -Wno-shadow)
+gtest_discover_tests(slf_runtime_gl_tests TEST_PREFIX "runtime.gl." PROPERTIES LABELS "unit;gl" DISCOVERY_TIMEOUT 60)
