@@ -22,6 +22,7 @@ find_package(fmt REQUIRED)
 add_subdirectory(tools/common)
 add_subdirectory(runtime)
 add_subdirectory(cooker)
+add_subdirectory(runtime/gl)
 
 if(SLF_BUILD_TESTS)
   enable_testing()

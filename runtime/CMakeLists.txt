@@ -37,4 +37,3 @@ target_link_libraries(slf_runtime PUBLIC glm::glm PRIVATE fmt::fmt PkgConfig::sl
 slf_target_defaults(slf_runtime)
 
 add_subdirectory(tools)
-add_subdirectory(gl)

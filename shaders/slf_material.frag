@@ -86,7 +86,11 @@ void main() {
     vec2 t = v_lightmap_uv * vec2(size);
     if (slf_texel_mode == SLF_TEXEL_NEAREST) {
       ivec2 texel = clamp(ivec2(floor(t)), ivec2(0), size - 1);
-      radiance = slf_hrdf_radiance(texelFetch(slf_lookup, texel, 0).r, w);
+      int hrdf = texelFetch(slf_lookup, texel, 0).r;
+      // A texel the placement's dilation did not reach (a chart's rim under rasterisation's
+      // own rounding): the nearest covered neighbour of the 3 x 3 around it.
+      for (int k = 0; hrdf < 0 && k < 9; ++k) hrdf = texelFetch(slf_lookup, clamp(texel + ivec2(k % 3 - 1, k / 3 - 1), ivec2(0), size - 1), 0).r;
+      radiance = slf_hrdf_radiance(hrdf, w);
     } else {
       vec2 c = t - 0.5;
       ivec2 base = ivec2(floor(c));

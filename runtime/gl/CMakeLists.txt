@@ -30,4 +30,5 @@ target_include_directories(slf_runtime_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(slf_runtime_gl PUBLIC slf::runtime PkgConfig::SLF_EPOXY PRIVATE PkgConfig::SLF_EGL fmt::fmt)
 slf_target_defaults(slf_runtime_gl)
 
+add_subdirectory(view)
 add_subdirectory(tools)

@@ -10,7 +10,10 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(TINYGLTF REQUIRED tinygltf)
 find_package(nlohmann_json 3 REQUIRED)
 
-target_sources(slf_cooker PRIVATE
+# Its own library, slf_import, which slf_cooker links: the GL viewer loads cooked scenes with
+# exactly the importer the bake used (the same triangles, normals and tangents), without the
+# rest of the cooker.
+add_library(slf_import STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/camera.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_import.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/import_materials.cpp
@@ -26,7 +29,11 @@ target_sources(slf_cooker PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/scene.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/tinygltf_impl.cpp
 )
-target_include_directories(slf_cooker SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIRS})
-target_link_libraries(slf_cooker PRIVATE PkgConfig::DRACO PkgConfig::STB nlohmann_json::nlohmann_json)
+add_library(slf::import ALIAS slf_import)
+target_include_directories(slf_import PUBLIC ${PROJECT_SOURCE_DIR}/cooker/include)
+target_include_directories(slf_import SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIRS})
+target_link_libraries(slf_import PUBLIC slf::runtime PRIVATE PkgConfig::DRACO PkgConfig::STB nlohmann_json::nlohmann_json fmt::fmt)
+slf_target_defaults(slf_import)
+target_link_libraries(slf_cooker PUBLIC slf_import)
 # Third-party implementation code: its warnings are not ours to fix.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")

@@ -144,8 +144,9 @@ GlResult<PreparedObject> prepare_object(const SlfObject& object) {
     out.height = static_cast<int>(object.placement.height);
     if (object.placement.lookup.empty())
       return GlResult<PreparedObject>::failure(where + ": a texel grid without a sample lookup (a format 1.0 asset): re-cook it");
-    out.lookup = object.placement.lookup;
+    out.uv_set = static_cast<int>(object.placement.uv_set);
   }
+  out.lookup = object.placement.lookup;
   for (int p = 0; p < 3; ++p) {
     auto plane = prepare_plane(object.planes[p], fmt::format("{} plane {}", where, kPlaneNames[p]));
     if (!plane) return GlResult<PreparedObject>::failure(plane.error());
@@ -164,6 +165,8 @@ GpuObject& GpuObject::operator=(GpuObject&& o) noexcept {
     placement_ = o.placement_;
     width_ = o.width_;
     height_ = o.height_;
+    uv_set_ = o.uv_set_;
+    vertex_lookup_ = std::move(o.vertex_lookup_);
     lookup_ = o.lookup_;
     ubo_ = o.ubo_;
     asset_bytes_ = o.asset_bytes_;
@@ -199,6 +202,8 @@ GlResult<GpuObject> GpuObject::create(const PreparedObject& object, bool all_lay
   out.placement_ = object.placement;
   out.width_ = object.width;
   out.height_ = object.height;
+  out.uv_set_ = object.uv_set;
+  if (object.placement == PlacementKind::vertex) out.vertex_lookup_ = object.lookup;
   out.asset_bytes_ = object.asset_bytes;
   for (int p = 0; p < 3; ++p) {
     const PreparedPlane& pp = object.planes[p];

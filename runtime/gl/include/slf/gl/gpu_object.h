@@ -39,7 +39,8 @@ struct PreparedObject {
   std::string name;
   PlacementKind placement = PlacementKind::texel_grid;
   int width = 0, height = 0;            // texel grid
-  std::vector<std::int32_t> lookup;     // texel grid: width x height HRDF indices, -1 none
+  int uv_set = 0;                       // texel grid: the TEXCOORD_n of its lightmap UVs
+  std::vector<std::int32_t> lookup;     // width x height (texel grid) or vertex_count (vertex) HRDFs, -1 none
   std::array<PreparedPlane, 3> planes;
   std::uint64_t asset_bytes = 0;        // the planes' stored bytes in the asset (Codec::byte_cost)
 };
@@ -74,6 +75,10 @@ public:
   bool fully_resident() const;
   Method method() const { return planes_[0].method; }
   PlacementKind placement() const { return placement_; }
+  int uv_set() const { return uv_set_; }
+  // Vertex placement: the HRDF of each vertex of the object, primitive by primitive (the sample
+  // lookup, kept on the CPU for the vertex attributes); empty for a texel grid.
+  const std::vector<std::int32_t>& vertex_lookup() const { return vertex_lookup_; }
 
   // Binds the object's buffers, textures and uniform block for a draw or dispatch at LOD level
   // `lod_level`: each plane decodes at most ceil(T / 2^l) coefficients per HRDF (T its largest
@@ -95,7 +100,8 @@ private:
   void release();
   std::array<Plane, 3> planes_{};
   PlacementKind placement_ = PlacementKind::texel_grid;
-  int width_ = 0, height_ = 0;
+  int width_ = 0, height_ = 0, uv_set_ = 0;
+  std::vector<std::int32_t> vertex_lookup_;
   GLuint lookup_ = 0, ubo_ = 0;
   std::uint64_t asset_bytes_ = 0, lookup_bytes_ = 0;
 };

@@ -1,0 +1,307 @@
+// slf-view: looks at a cooked scene in real time, the way an engine would draw it: the
+// geometry of the cooked glTF, the .slf its extension references streamed onto the GPU
+// (slf_runtime_gl), every surface decoded in the material shader. In a window (GLFW) with an
+// orbit camera, or headless (EGL, no display) to a screenshot: .pfm or .exr linear radiance
+// with slf-render's camera conventions, so the two compare pixel by pixel; .png tone mapped.
+//
+// Exit codes (slf/tool/tool.h): 0 success, 1 invalid input (scene or asset), 2 invalid
+// arguments, 3 I/O, 4 internal (no GL 4.5 context, a shader that does not build).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "slf/gl/headless_context.h" // epoxy before GLFW: it must come before any GL header
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include "slf/gl/program.h"
+#include "slf/tool/tool.h"
+#include "slf/view/scene_renderer.h"
+
+namespace {
+
+using namespace slf;
+using tools::ExitCode;
+constexpr const char* kTool = "slf-view";
+
+bool parse_vec3(const std::string& text, glm::vec3& out) {
+  float x, y, z;
+  char tail;
+  if (std::sscanf(text.c_str(), "%f,%f,%f%c", &x, &y, &z, &tail) != 3) return false;
+  out = {x, y, z};
+  return true;
+}
+
+struct Options {
+  std::string scene, screenshot, size = "1280x720", look_from, look_at, method, texel = "nearest", view = "radiance";
+  int camera = -1, lod = 0, width = 1280, height = 720;
+  float fov = 45.0f, exposure = 0.0f;
+  bool no_slf = false;
+};
+
+int debug_view_of(const std::string& v) {
+  if (v == "cluster") return SLF_VIEW_CLUSTER;
+  if (v == "coefficients") return SLF_VIEW_COEFFICIENTS;
+  if (v == "lod") return SLF_VIEW_LOD;
+  if (v == "residency") return SLF_VIEW_RESIDENCY;
+  return SLF_VIEW_RADIANCE;
+}
+
+// The view: --look-from/--look-at, else glTF camera N, else the scene's first perspective
+// camera, else a framing view of the bounds (slf-render's order).
+cook::PinholeCamera initial_camera(const Options& o, const view::CookedScene& s, const view::SceneRenderer& r) {
+  if (!o.look_from.empty()) {
+    cook::PinholeCamera c;
+    parse_vec3(o.look_from, c.position);
+    parse_vec3(o.look_at, c.look_at);
+    c.vertical_fov = o.fov * std::numbers::pi_v<float> / 180.0f;
+    return c;
+  }
+  if (o.camera >= 0) return cook::camera_from_scene(s.scene, o.camera);
+  if (!s.scene.cameras.empty() && !s.scene.cameras.front().orthographic) return cook::camera_from_scene(s.scene, 0);
+  return cook::framing_camera(r.bounds_lo(), r.bounds_hi());
+}
+
+int screenshot(const Options& o, view::CookedScene& scene) {
+  auto context = gl::HeadlessContext::create();
+  if (!context) return tools::fail(kTool, ExitCode::internal, fmt::format("no headless OpenGL 4.5 context: {}", context.error()));
+  if (auto check = gl::check_context(); !check) return tools::fail(kTool, ExitCode::internal, check.error());
+  auto renderer = view::SceneRenderer::create(scene);
+  if (!renderer) return tools::fail(kTool, ExitCode::invalid_input, renderer.error());
+  cook::PinholeCamera camera;
+  try {
+    camera = initial_camera(o, scene, renderer.value());
+  } catch (const std::invalid_argument& e) {
+    return tools::fail(kTool, ExitCode::invalid_arguments, fmt::format("--camera: {}", e.what()));
+  }
+  gl::AssetStreamer stream(scene.slf);
+  stream.finish();
+  if (stream.asset_error()) tools::warn(kTool, fmt::format("{}: every object draws its glTF material", *stream.asset_error()));
+  for (const gl::ObjectStreamStats& s : stream.stats().objects)
+    if (!s.error.empty()) tools::warn(kTool, fmt::format("{}: draws its glTF material", s.error));
+  auto target = view::RenderTarget::create(o.width, o.height);
+  if (!target) return tools::fail(kTool, ExitCode::invalid_arguments, target.error());
+  gl::MaterialLibrary materials;
+  view::DrawOptions draw;
+  draw.lod_level = o.lod;
+  draw.texel_mode = o.texel == "bilinear" ? SLF_TEXEL_BILINEAR : SLF_TEXEL_NEAREST;
+  draw.debug_view = debug_view_of(o.view);
+  draw.slf = !o.no_slf;
+  if (auto drawn = renderer.value().draw(target.value(), camera, stream, materials, draw); !drawn)
+    return tools::fail(kTool, ExitCode::internal, drawn.error());
+  const cook::RgbImage image = target.value().read();
+  try {
+    cook::write_image(o.screenshot, image, cook::image_format_for(o.screenshot), o.exposure);
+  } catch (const std::runtime_error& e) {
+    return tools::fail(kTool, ExitCode::io, e.what());
+  }
+  const gl::StreamStats stats = stream.stats();
+  fmt::print(stderr, "wrote {} ({}x{}, {}, LOD {}, {:.1f} KiB on the GPU for {:.1f} KiB of asset planes)\n", o.screenshot, o.width,
+             o.height, method_name(scene.method), o.lod, stats.resident / 1024.0,
+             [&] {
+               std::uint64_t bytes = 0;
+               for (std::uint32_t i = 0; i < stream.object_count(); ++i)
+                 if (const gl::GpuObject* g = stream.object(i)) bytes += g->asset_bytes();
+               return bytes / 1024.0;
+             }());
+  return 0;
+}
+
+// ---- the window ------------------------------------------------------------------------------
+
+struct Orbit {
+  glm::vec3 target{0.0f};
+  float distance = 5.0f, yaw = 0.0f, pitch = 0.3f, fov = 0.785f;
+  cook::PinholeCamera camera() const {
+    cook::PinholeCamera c;
+    c.look_at = target;
+    c.position = target + distance * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw));
+    c.vertical_fov = fov;
+    return c;
+  }
+  static Orbit from(const cook::PinholeCamera& c) {
+    Orbit o;
+    o.target = c.look_at;
+    const glm::vec3 d = c.position - c.look_at;
+    o.distance = std::max(glm::length(d), 1e-3f);
+    o.pitch = std::asin(std::clamp(d.y / o.distance, -1.0f, 1.0f));
+    o.yaw = std::atan2(d.x, d.z);
+    o.fov = c.vertical_fov;
+    return o;
+  }
+};
+
+struct WindowState {
+  Orbit orbit;
+  double mouse_x = 0, mouse_y = 0;
+  bool dragging = false;
+  int method_index = 0, lod = 0, view = SLF_VIEW_RADIANCE, texel = SLF_TEXEL_NEAREST, camera = -1;
+  bool reload = false;
+};
+
+int window(const Options& o, view::CookedScene& scene) {
+  if (!glfwInit()) return tools::fail(kTool, ExitCode::internal, "GLFW cannot initialise (no display? use --screenshot)");
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  GLFWwindow* win = glfwCreateWindow(o.width, o.height, "slf-view", nullptr, nullptr);
+  if (win == nullptr) {
+    glfwTerminate();
+    return tools::fail(kTool, ExitCode::internal, "no OpenGL 4.5 core window");
+  }
+  glfwMakeContextCurrent(win);
+  glfwSwapInterval(0);
+  if (auto check = gl::check_context(); !check) return tools::fail(kTool, ExitCode::internal, check.error());
+  auto renderer = view::SceneRenderer::create(scene);
+  if (!renderer) return tools::fail(kTool, ExitCode::invalid_input, renderer.error());
+  WindowState st;
+  st.orbit = Orbit::from(initial_camera(o, scene, renderer.value()));
+  st.lod = o.lod;
+  for (std::size_t i = 0; i < scene.methods.size(); ++i)
+    if (scene.methods[i] == scene.method) st.method_index = static_cast<int>(i);
+  glfwSetWindowUserPointer(win, &st);
+  glfwSetKeyCallback(win, [](GLFWwindow* w, int key, int, int action, int) {
+    if (action != GLFW_PRESS) return;
+    auto& s = *static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+    if (key == GLFW_KEY_M) { ++s.method_index; s.reload = true; }
+    if (key == GLFW_KEY_L) s.lod = (s.lod + 1) % 6;
+    if (key == GLFW_KEY_V) s.view = (s.view + 1) % 5;
+    if (key == GLFW_KEY_B) s.texel = 1 - s.texel;
+    if (key == GLFW_KEY_C) ++s.camera;
+    if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, 1);
+  });
+  glfwSetMouseButtonCallback(win, [](GLFWwindow* w, int button, int action, int) {
+    auto& s = *static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+    if (button == GLFW_MOUSE_BUTTON_LEFT) s.dragging = action == GLFW_PRESS;
+  });
+  glfwSetCursorPosCallback(win, [](GLFWwindow* w, double x, double y) {
+    auto& s = *static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+    if (s.dragging) {
+      s.orbit.yaw -= static_cast<float>(x - s.mouse_x) * 0.005f;
+      s.orbit.pitch = std::clamp(s.orbit.pitch + static_cast<float>(y - s.mouse_y) * 0.005f, -1.5f, 1.5f);
+    }
+    s.mouse_x = x;
+    s.mouse_y = y;
+  });
+  glfwSetScrollCallback(win, [](GLFWwindow* w, double, double dy) {
+    auto& s = *static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+    s.orbit.distance *= std::pow(0.9f, static_cast<float>(dy));
+  });
+  auto stream = std::make_unique<gl::AssetStreamer>(scene.slf);
+  gl::MaterialLibrary materials;
+  std::optional<view::RenderTarget> target;
+  GLuint query = 0;
+  glCreateQueries(GL_TIME_ELAPSED, 1, &query);
+  double gpu_ms = 0.0;
+  while (!glfwWindowShouldClose(win)) {
+    glfwPollEvents();
+    if (st.reload && !scene.methods.empty()) {
+      scene.method = scene.methods[static_cast<std::size_t>(st.method_index) % scene.methods.size()];
+      const std::filesystem::path next = scene.slf_of(scene.method);
+      scene.slf = next;
+      stream = std::make_unique<gl::AssetStreamer>(next);
+      st.reload = false;
+    }
+    if (st.camera >= 0 && !scene.scene.cameras.empty()) {
+      const int c = st.camera % static_cast<int>(scene.scene.cameras.size());
+      if (!scene.scene.cameras[static_cast<std::size_t>(c)].orthographic) st.orbit = Orbit::from(cook::camera_from_scene(scene.scene, c));
+      st.camera = -1;
+    }
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(win, &w, &h);
+    if (w < 1 || h < 1) continue;
+    if (!target || target->width() != w || target->height() != h) {
+      auto t = view::RenderTarget::create(w, h);
+      if (!t) return tools::fail(kTool, ExitCode::internal, t.error());
+      target = std::move(t).value();
+    }
+    stream->update();
+    view::DrawOptions draw;
+    draw.lod_level = st.lod;
+    draw.debug_view = st.view;
+    draw.texel_mode = st.texel;
+    glBeginQuery(GL_TIME_ELAPSED, query);
+    if (auto drawn = renderer.value().draw(*target, st.orbit.camera(), *stream, materials, draw); !drawn)
+      return tools::fail(kTool, ExitCode::internal, drawn.error());
+    glEndQuery(GL_TIME_ELAPSED);
+    GLuint64 ns = 0;
+    glGetQueryObjectui64v(query, GL_QUERY_RESULT, &ns);
+    gpu_ms = 0.9 * gpu_ms + 0.1 * (static_cast<double>(ns) * 1e-6);
+    auto display = materials.display();
+    if (!display) return tools::fail(kTool, ExitCode::internal, display.error());
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, w, h);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(display.value()->id());
+    glUniform1f(display.value()->uniform("slf_exposure"), o.exposure);
+    glBindTextureUnit(0, target->color());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glfwSwapBuffers(win);
+    const gl::StreamStats stats = stream->stats();
+    static const char* views[] = {"radiance", "cluster", "coefficients", "LOD", "residency"};
+    glfwSetWindowTitle(win, fmt::format("slf-view: {} | LOD {} | {} | {} | GPU {:.2f} ms | {:.0f}/{:.0f} KiB resident  "
+                                        "[M]ethod [L]OD [V]iew [B]ilinear [C]amera",
+                                        method_name(scene.method), st.lod, views[st.view],
+                                        st.texel == SLF_TEXEL_BILINEAR ? "bilinear" : "nearest", gpu_ms,
+                                        stats.resident / 1024.0, stats.wanted / 1024.0)
+                                .c_str());
+  }
+  glDeleteQueries(1, &query);
+  target.reset();
+  stream.reset();
+  glfwDestroyWindow(win);
+  glfwTerminate();
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"slf-view: a cooked scene in real time, its surface light fields decoded on the GPU"};
+  Options o;
+  app.add_option("scene", o.scene, "A cooked scene (.gltf or .glb written by slf-cook)")->required();
+  app.add_option("--screenshot", o.screenshot, "Render headless (EGL) to this image and exit: .pfm/.exr linear, .png tone mapped");
+  app.add_option("--size", o.size, "Image or window size WxH");
+  app.add_option("--camera", o.camera, "The scene's glTF camera N")->check(CLI::NonNegativeNumber);
+  app.add_option("--look-from", o.look_from, "Camera position x,y,z");
+  app.add_option("--look-at", o.look_at, "Camera target x,y,z");
+  app.add_option("--fov", o.fov, "Vertical field of view in degrees (with --look-from)")->check(CLI::Range(0.1f, 179.0f));
+  app.add_option("--method", o.method, fmt::format("Show the asset of this method beside the scene ({})", method_names()));
+  app.add_option("--lod", o.lod, "LOD level: each level halves the coefficients decoded")->check(CLI::Range(0, 16));
+  app.add_option("--texel", o.texel, "Texel placement: nearest or bilinear (four decodes)")->check(CLI::IsMember({"nearest", "bilinear"}));
+  app.add_option("--view", o.view, "radiance, cluster, coefficients, lod, residency")
+      ->check(CLI::IsMember({"radiance", "cluster", "coefficients", "lod", "residency"}));
+  app.add_option("--exposure", o.exposure, "PNG and window: scale by 2^EV before the sRGB curve");
+  app.add_flag("--no-slf", o.no_slf, "Draw every object with its glTF material");
+  try {
+    app.parse(argc, argv);
+    if (std::sscanf(o.size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 1 || o.height < 1 || o.width > 16384 ||
+        o.height > 16384)
+      throw CLI::ValidationError("--size", fmt::format("'{}' is not WxH with 1..16384 per side", o.size));
+    if (o.look_from.empty() != o.look_at.empty()) throw CLI::ValidationError("--look-from and --look-at go together");
+    glm::vec3 v;
+    if (!o.look_from.empty() && (!parse_vec3(o.look_from, v) || !parse_vec3(o.look_at, v)))
+      throw CLI::ValidationError("--look-from/--look-at", "not x,y,z");
+    if (!o.screenshot.empty()) cook::image_format_for(o.screenshot);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return static_cast<int>(rc == 0 ? ExitCode::success : ExitCode::invalid_arguments);
+  } catch (const std::invalid_argument& e) {
+    return tools::fail(kTool, ExitCode::invalid_arguments, e.what());
+  }
+  std::optional<Method> method;
+  if (!o.method.empty()) {
+    const MethodTraits* t = find_method(o.method);
+    if (t == nullptr) return tools::fail(kTool, ExitCode::invalid_arguments, fmt::format("--method: unknown method '{}' ({})", o.method, method_names()));
+    method = t->method;
+  }
+  auto scene = view::load_cooked_scene(o.scene, method);
+  if (!scene) return tools::fail(kTool, ExitCode::invalid_input, scene.error());
+  return o.screenshot.empty() ? window(o, scene.value()) : screenshot(o, scene.value());
+}
