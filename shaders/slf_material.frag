@@ -53,7 +53,6 @@ vec3 slf_debug(uint i) {
 }
 
 vec3 slf_hrdf_radiance(int i, vec3 w) {
-  if (i < 0) return vec3(0.0);
   return slf_debug_view == SLF_VIEW_RADIANCE ? slf_decode_rgb(uint(i), w) : slf_debug(uint(i));
 }
 
@@ -72,42 +71,44 @@ void main() {
   }
   mat3 frame = slf_has_tangent ? slf_frame_from_normal_tangent(v_normal, v_tangent) : slf_frame_from_normal(v_normal);
   vec3 w = slf_to_local(frame, normalize(slf_eye - v_position));
-  vec3 radiance = vec3(0.0);
-  if (slf_object.y == 1) { // vertex placement
-    float total = 0.0;
-    for (int k = 0; k < 3; ++k)
-      if (v_hrdf[k] >= 0) {
-        radiance += v_bary[k] * slf_hrdf_radiance(v_hrdf[k], w);
-        total += v_bary[k];
-      }
-    radiance /= max(total, 1e-6);
+  // Up to four (HRDF, weight) pairs, then one decode loop: a single call site keeps the
+  // program small (every decode is inlined, three planes each).
+  int hrdf[4] = int[4](-1, -1, -1, -1);
+  float weight[4] = float[4](0.0, 0.0, 0.0, 0.0);
+  if (slf_object.y == 1) { // vertex placement: the triangle's three vertex HRDFs, barycentrically
+    for (int k = 0; k < 3; ++k) {
+      hrdf[k] = v_hrdf[k];
+      weight[k] = v_bary[k];
+    }
   } else { // texel grid
     ivec2 size = slf_object.zw;
     vec2 t = v_lightmap_uv * vec2(size);
     if (slf_texel_mode == SLF_TEXEL_NEAREST) {
       ivec2 texel = clamp(ivec2(floor(t)), ivec2(0), size - 1);
-      int hrdf = texelFetch(slf_lookup, texel, 0).r;
+      hrdf[0] = texelFetch(slf_lookup, texel, 0).r;
       // A texel the placement's dilation did not reach (a chart's rim under rasterisation's
       // own rounding): the nearest covered neighbour of the 3 x 3 around it.
-      for (int k = 0; hrdf < 0 && k < 9; ++k) hrdf = texelFetch(slf_lookup, clamp(texel + ivec2(k % 3 - 1, k / 3 - 1), ivec2(0), size - 1), 0).r;
-      radiance = slf_hrdf_radiance(hrdf, w);
-    } else {
+      for (int k = 0; hrdf[0] < 0 && k < 9; ++k)
+        hrdf[0] = texelFetch(slf_lookup, clamp(texel + ivec2(k % 3 - 1, k / 3 - 1), ivec2(0), size - 1), 0).r;
+      weight[0] = 1.0;
+    } else { // the four nearest texels, bilinearly
       vec2 c = t - 0.5;
       ivec2 base = ivec2(floor(c));
       vec2 f = c - vec2(base);
-      float total = 0.0;
       for (int k = 0; k < 4; ++k) {
         ivec2 o = ivec2(k & 1, k >> 1);
-        ivec2 texel = clamp(base + o, ivec2(0), size - 1);
-        int hrdf = texelFetch(slf_lookup, texel, 0).r;
-        float weight = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
-        if (hrdf >= 0 && weight > 0.0) {
-          radiance += weight * slf_hrdf_radiance(hrdf, w);
-          total += weight;
-        }
+        hrdf[k] = texelFetch(slf_lookup, clamp(base + o, ivec2(0), size - 1), 0).r;
+        weight[k] = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
       }
-      radiance /= max(total, 1e-6);
     }
   }
+  vec3 radiance = vec3(0.0);
+  float total = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    if (hrdf[k] < 0 || weight[k] <= 0.0) continue; // uncovered texels and vertices do not count
+    radiance += weight[k] * slf_hrdf_radiance(hrdf[k], w);
+    total += weight[k];
+  }
+  radiance /= max(total, 1e-6);
   frag_color = vec4(radiance, 1.0);
 }

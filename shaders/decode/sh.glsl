@@ -25,20 +25,23 @@ float slf_decode_sh(int p, uint i, vec3 w) {
   float st = sqrt(max(0.0, 1.0 - z * z));
   float rho = length(w.xy);
   float c1 = rho > 0.0 ? w.x / rho : 1.0, s1 = rho > 0.0 ? w.y / rho : 0.0;
+  // Loops bounded by the bands this HRDF needs, not by the constant maximum: a compiler then
+  // cannot unroll them 16-fold (llvmpipe took 13 s to compile the unrolled form).
+  int bands = min(int(ceil(sqrt(float(count)))), SLF_SH_MAX_BAND + 1);
   float cm[SLF_SH_MAX_BAND + 1], sm[SLF_SH_MAX_BAND + 1];
   cm[0] = 1.0;
   sm[0] = 0.0;
-  for (int m = 1; m <= SLF_SH_MAX_BAND; ++m) {
+  for (int m = 1; m < bands; ++m) {
     cm[m] = cm[m - 1] * c1 - sm[m - 1] * s1;
     sm[m] = sm[m - 1] * c1 + cm[m - 1] * s1;
   }
   // P_l^m(z) for the band being summed (pl) and the two before it (p1, p2).
   float pl[SLF_SH_MAX_BAND + 1], p1[SLF_SH_MAX_BAND + 1], p2[SLF_SH_MAX_BAND + 1];
-  for (int m = 0; m <= SLF_SH_MAX_BAND; ++m) pl[m] = p1[m] = p2[m] = 0.0;
+  for (int m = 0; m < bands; ++m) pl[m] = p1[m] = p2[m] = 0.0;
   const float sqrt2 = 1.41421356237309504880;
   float sum = 0.0;
   uint j = 0u;
-  for (int l = 0; l <= SLF_SH_MAX_BAND && j < count; ++l) {
+  for (int l = 0; l < bands; ++l) {
     for (int m = 0; m <= l; ++m) {
       if (m == l) pl[m] = l == 0 ? 1.0 : p1[l - 1] * float(2 * l - 1) * st;
       else if (m == l - 1) pl[m] = z * float(2 * m + 1) * p1[m];

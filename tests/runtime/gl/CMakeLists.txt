@@ -5,10 +5,13 @@ find_program(SLF_GLSLANG_VALIDATOR glslangValidator REQUIRED)
 add_executable(slf_runtime_gl_tests
   shader_compile_test.cpp
   gpu_decode_test.cpp
+  scene_render_test.cpp
 )
 target_include_directories(slf_runtime_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(slf_runtime_gl_tests PRIVATE slf::runtime_gl slf::cooker GTest::gtest_main)
-target_compile_definitions(slf_runtime_gl_tests PRIVATE SLF_GLSLANG="${SLF_GLSLANG_VALIDATOR}")
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(slf_runtime_gl_tests PRIVATE slf::runtime_gl slf::view slf::cooker nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(slf_runtime_gl_tests PRIVATE SLF_GLSLANG="${SLF_GLSLANG_VALIDATOR}"
+  SLF_GLTF_SAMPLES="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples")
 slf_target_defaults(slf_runtime_gl_tests)
 target_compile_options(slf_runtime_gl_tests PRIVATE -Wno-conversion -Wno-shadow)
 gtest_discover_tests(slf_runtime_gl_tests TEST_PREFIX "runtime.gl." PROPERTIES LABELS "unit;gl" DISCOVERY_TIMEOUT 60)

@@ -207,7 +207,8 @@ gl::GlResult<bool> SceneRenderer::draw(const RenderTarget& target, const cook::P
   GLuint current = 0;
   for (Mesh& m : meshes_) {
     const gl::GpuObject* object = options.slf && m.object >= 0 ? stream.object(static_cast<std::uint32_t>(m.object)) : nullptr;
-    auto program = materials.material(object ? object->method() : Method::sh);
+    // The fallback needs no decode: any program does, CPCA's is the quickest to build.
+    auto program = materials.material(object ? object->method() : Method::cpca);
     if (!program) return gl::GlResult<bool>::failure(program.error());
     const gl::Program& prog = *program.value();
     if (prog.id() != current) {

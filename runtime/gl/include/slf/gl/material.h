@@ -23,7 +23,7 @@ public:
   ~MaterialLibrary();
 
   // The material program for objects encoded with `method`; the fallback (glTF material only)
-  // uses any of them with slf_has_slf = false (material(Method::sh) is the cheapest to build).
+  // uses any of them with slf_has_slf = false (material(Method::cpca) is the quickest to build).
   GlResult<const Program*> material(Method method);
   // The test harness of shaders/test/decode_test.comp for `method`.
   GlResult<const Program*> decode_test(Method method);

@@ -1,0 +1,298 @@
+// A rendered view of a cooked scene agrees with the CPU reference decode along the same camera
+// rays: for each pixel, the ray through its centre hits the scene (Embree, on the cooked
+// scene's own geometry), the hit's frame and view direction pick the HRDF point, and the C++
+// reference decoders give the radiance the shader must have drawn. Also: frames derived any
+// other way than the stored tangents differ measurably (the runtime must use the bake's
+// frames), and streaming draws coarse layers first and all of them at the end.
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "cooker/import/gltf_test_util.h"
+#include "gl_test_util.h"
+#include "slf/cook/cook/cook.h"
+#include "slf/cook/trace/embree_scene.h"
+#include "slf/decode/decode.h"
+#include "slf/format/slf_reader.h"
+#include "slf/math/concentric_map.h"
+#include "slf/math/sh_basis.h"
+#include "slf/math/tangent_frame.h"
+#include "slf/math/ycbcr.h"
+#include "slf/view/scene_renderer.h"
+
+namespace slf::view {
+namespace {
+
+namespace fs = std::filesystem;
+using cook::testing::GltfBuilder;
+using cook::testing::kUShort;
+using nlohmann::json;
+
+// A glossy floor (texel placement through TEXCOORD_0, no TANGENT: the importer generates them)
+// and a box without UVs (vertex placement, normal-only frames) under a point light.
+fs::path write_scene(const fs::path& dir) {
+  GltfBuilder b;
+  const int fp = b.floats({-1, 0, -1, 1, 0, -1, 1, 0, 1, -1, 0, 1}, "VEC3", 3);
+  const int fn = b.floats({0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0}, "VEC3", 3);
+  const int fu = b.floats({0, 0, 1, 0, 1, 1, 0, 1}, "VEC2", 2);
+  const int fi = b.accessor(b.view(std::vector<std::uint16_t>{0, 2, 1, 0, 3, 2}), kUShort, 6, "SCALAR");
+  b.mesh_node({{"attributes", {{"POSITION", fp}, {"NORMAL", fn}, {"TEXCOORD_0", fu}}}, {"indices", fi}, {"material", 0}},
+              {{"name", "Floor"}});
+  std::vector<float> box;
+  for (int i = 0; i < 8; ++i) {
+    box.push_back((i & 1) ? 0.3f : -0.3f);
+    box.push_back((i & 2) ? 0.5f : 0.0f);
+    box.push_back((i & 4) ? 0.3f : -0.3f);
+  }
+  const std::vector<std::uint16_t> faces{0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1,
+                                         2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
+  const int bp = b.floats(box, "VEC3", 3);
+  const int bi = b.accessor(b.view(faces), kUShort, faces.size(), "SCALAR");
+  b.mesh_node({{"attributes", {{"POSITION", bp}}}, {"indices", bi}, {"material", 1}}, {{"name", "Box"}});
+  b.doc["materials"] = json::array(
+      {json{{"name", "Glossy"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.6, 0.5, 0.4, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.3}}}},
+       json{{"name", "Gold"}, {"extras", {{"slf_conductor", "gold"}}}, {"pbrMetallicRoughness", {{"metallicFactor", 1.0}, {"roughnessFactor", 0.4}}}}});
+  b.doc["extensionsUsed"] = json::array({"KHR_lights_punctual"});
+  b.doc["extensions"] = {{"KHR_lights_punctual", {{"lights", json::array({json{{"type", "point"}, {"intensity", 6.0}, {"extras", {{"radius", 0.1}}}}})}}}};
+  b.doc["nodes"].push_back({{"name", "Lamp"}, {"translation", {0.4, 1.3, 0.3}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+  b.doc["scenes"][0]["nodes"].push_back(2);
+  return b.write(dir, "scene");
+}
+
+class SceneRenderTest : public cook::testing::TempDirTest {
+protected:
+  // Cooks the scene once per method into dir_/out.
+  fs::path cook(Method method) {
+    const fs::path scene = write_scene(dir_ / "in");
+    cook::CookSettings s;
+    s.scene = scene;
+    s.output_dir = dir_ / "out";
+    s.methods = {method};
+    s.clusters = 2;
+    s.exemplars = 4;
+    s.sparsity = std::array<std::uint32_t, 3>{4, 2, 2};
+    s.placement.resolution = 8;
+    s.bake.m1 = 8;
+    s.bake.m2 = 4;
+    s.bake.cell_strata = 1;
+    s.bake.incident_samples = 8;
+    s.bake.max_bounces = 2;
+    s.threads = 2;
+    cook::cook_scene(s);
+    return dir_ / "out" / "scene.gltf";
+  }
+};
+
+// The radiance the shader must draw at `hit` seen from `eye`, by the C++ reference decoders:
+// the nearest texel's (texel grid) or the barycentric blend of the three vertex HRDFs (vertex
+// placement), bilinear between direction cells as the textures filter.
+glm::vec3 reference_radiance(const SlfObject& o, const cook::SurfaceHit& hit, glm::vec3 eye, const CookedScene& cs,
+                             bool ignore_tangents) {
+  const TangentFrame f = hit.has_tangent && !ignore_tangents ? frame_from_normal_tangent(hit.normal, hit.tangent)
+                                                             : frame_from_normal(hit.normal);
+  const glm::vec3 w = f.to_local(glm::normalize(eye - hit.position));
+  const glm::vec2 square = hemisphere_to_square(w);
+  const auto decode = [&](int i) {
+    glm::vec3 ycc;
+    for (int p = 0; p < 3; ++p) {
+      const EncodedPlane& e = o.planes[p].encoded;
+      if (e.method == Method::sh) { // the series at the direction itself
+        std::vector<double> basis(e.atoms);
+        sh_eval(glm::normalize(w), basis);
+        double v = 0.0;
+        for (std::uint64_t j = e.coefficient_offset[i]; j < e.coefficient_offset[i + 1]; ++j)
+          v += static_cast<double>(e.coefficients[j].value) * basis[e.coefficients[j].index];
+        ycc[p] = static_cast<float>(v);
+        continue;
+      }
+      const glm::vec2 c = square * glm::vec2(e.m1, e.m2) - 0.5f;
+      const int a0 = static_cast<int>(std::floor(c.x)), b0 = static_cast<int>(std::floor(c.y));
+      const float fa = c.x - a0, fb = c.y - b0;
+      float v = 0.0f;
+      for (int da = 0; da < 2; ++da)
+        for (int db = 0; db < 2; ++db)
+          v += (da ? fa : 1 - fa) * (db ? fb : 1 - fb) *
+               decode_sample(e, static_cast<std::size_t>(i), std::clamp(a0 + da, 0, e.m1 - 1), std::clamp(b0 + db, 0, e.m2 - 1));
+      ycc[p] = v;
+    }
+    return ycbcr_to_rgb(ycc);
+  };
+  if (o.placement.kind == PlacementKind::texel_grid) {
+    const glm::vec2 t = hit.uv[o.placement.uv_set] * glm::vec2(o.placement.width, o.placement.height);
+    const int x = std::clamp(static_cast<int>(std::floor(t.x)), 0, static_cast<int>(o.placement.width) - 1);
+    const int y = std::clamp(static_cast<int>(std::floor(t.y)), 0, static_cast<int>(o.placement.height) - 1);
+    const int i = o.placement.lookup[static_cast<std::size_t>(y) * o.placement.width + x];
+    return i < 0 ? glm::vec3(-1.0f) : decode(i);
+  }
+  const cook::Primitive& prim = cs.scene.meshes[hit.mesh].primitives[hit.primitive];
+  const std::uint64_t offset = cs.bindings[hit.mesh][hit.primitive].vertex_offset;
+  const float bary[3] = {1.0f - hit.barycentric.x - hit.barycentric.y, hit.barycentric.x, hit.barycentric.y};
+  glm::vec3 sum(0.0f);
+  float total = 0.0f;
+  for (int k = 0; k < 3; ++k) {
+    const int i = o.placement.lookup[offset + prim.indices[3 * hit.triangle + k]];
+    if (i >= 0) {
+      sum += bary[k] * decode(i);
+      total += bary[k];
+    }
+  }
+  return total > 0.0f ? sum / total : glm::vec3(-1.0f);
+}
+
+struct Comparison {
+  double mean_error = 0.0, max_value = 0.0;
+  int pixels = 0, mismatches = 0;
+};
+
+Comparison compare_view(const CookedScene& cs, const cook::RgbImage& image, const cook::PinholeCamera& cam,
+                        bool ignore_tangents) {
+  const auto asset = load_asset(cs.slf);
+  EXPECT_TRUE(asset) << (asset ? "" : asset.error().message());
+  const cook::EmbreeScene geometry(cs.scene);
+  const glm::vec3 w = glm::normalize(cam.look_at - cam.position);
+  const glm::vec3 u = glm::normalize(glm::cross(w, cam.up)), v = glm::cross(u, w);
+  const float th = std::tan(0.5f * cam.vertical_fov), aspect = static_cast<float>(image.width) / image.height;
+  Comparison c;
+  double sum = 0.0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const float px = (2.0f * (x + 0.5f) / image.width - 1.0f) * th * aspect;
+      const float py = (1.0f - 2.0f * (y + 0.5f) / image.height) * th;
+      const auto hit = geometry.intersect({cam.position, glm::normalize(w + px * u + py * v)});
+      if (!hit) continue;
+      const PrimitiveBinding& b = cs.bindings[hit->mesh][hit->primitive];
+      if (b.object < 0) continue;
+      const glm::vec3 ref = reference_radiance(asset.value().objects[b.object], *hit, cam.position, cs, ignore_tangents);
+      if (ref.x < 0.0f) continue;
+      const glm::vec3 got = image.at(x, y);
+      const double err = glm::length(got - ref);
+      sum += err;
+      c.max_value = std::max(c.max_value, static_cast<double>(glm::length(ref)));
+      ++c.pixels;
+      // A pixel whose centre lies on another triangle than the rasteriser's (silhouettes, seams)
+      // may legitimately differ: count them, bound their share.
+      if (err > 1e-3 * std::max(1.0, static_cast<double>(glm::length(ref)))) ++c.mismatches;
+    }
+  c.mean_error = c.pixels ? sum / c.pixels : 0.0;
+  return c;
+}
+
+cook::RgbImage render(const CookedScene& cs, const cook::PinholeCamera& cam, const DrawOptions& options, int w = 96, int h = 72) {
+  auto renderer = SceneRenderer::create(cs);
+  EXPECT_TRUE(renderer) << (renderer ? "" : renderer.error());
+  gl::AssetStreamer stream(cs.slf);
+  stream.finish();
+  auto target = RenderTarget::create(w, h);
+  EXPECT_TRUE(target);
+  gl::MaterialLibrary materials;
+  auto drawn = renderer.value().draw(target.value(), cam, stream, materials, options);
+  EXPECT_TRUE(drawn) << (drawn ? "" : drawn.error());
+  return target.value().read();
+}
+
+cook::PinholeCamera test_camera() {
+  cook::PinholeCamera c;
+  c.position = {0.9f, 0.9f, 1.6f};
+  c.look_at = {0.0f, 0.15f, 0.0f};
+  c.vertical_fov = 0.9f;
+  return c;
+}
+
+class SceneRenderEveryMethod : public SceneRenderTest, public ::testing::WithParamInterface<Method> {};
+
+// The GPU's pixels are the CPU reference's along the same rays: all but the few pixels whose
+// centre the rasteriser assigns to a neighbouring triangle or texel match to 1e-3 relative.
+TEST_P(SceneRenderEveryMethod, RenderedViewMatchesTheCpuReferenceAlongTheSameRays) {
+  SLF_REQUIRE_GL();
+  auto cs = load_cooked_scene(cook(GetParam()));
+  ASSERT_TRUE(cs) << cs.error();
+  const cook::PinholeCamera cam = test_camera();
+  const cook::RgbImage image = render(cs.value(), cam, {});
+  const Comparison c = compare_view(cs.value(), image, cam, false);
+  ASSERT_GT(c.pixels, 2000);
+  EXPECT_LT(c.mismatches, c.pixels / 50) << c.mismatches << " of " << c.pixels << " pixels differ";
+  EXPECT_LT(c.mean_error, 1e-3 * c.max_value) << "mean |GPU - CPU| " << c.mean_error;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryMethod, SceneRenderEveryMethod, ::testing::Values(Method::ceob, Method::cpca, Method::sh, Method::ksvd),
+                         [](const auto& info) { return std::string(method_name(info.param)); });
+
+// The runtime must decode in the bake's frames: the stored (generated) tangents match the CPU
+// reference, while frames from the normal alone (what a renderer that derives its own
+// tangents gets) differ measurably on the glossy floor.
+TEST_F(SceneRenderTest, OnlyTheBakesTangentFramesMatchTheReference) {
+  SLF_REQUIRE_GL();
+  auto cs = load_cooked_scene(cook(Method::ceob));
+  ASSERT_TRUE(cs) << cs.error();
+  const cook::PinholeCamera cam = test_camera();
+  const Comparison stored = compare_view(cs.value(), render(cs.value(), cam, {}), cam, false);
+  DrawOptions other;
+  other.ignore_tangents = true;
+  const Comparison derived = compare_view(cs.value(), render(cs.value(), cam, other), cam, false);
+  EXPECT_LT(stored.mean_error, 1e-3 * stored.max_value);
+  EXPECT_GT(derived.mean_error, 10.0 * stored.mean_error) << "other frames should move the highlights";
+  EXPECT_GT(derived.mismatches, stored.mismatches + stored.pixels / 10);
+}
+
+// Streaming: with a budget of one layer per frame only the coarse layers are resident after
+// the first update (what draws is the coarse level), and every layer after streaming finishes.
+TEST_F(SceneRenderTest, StreamingGoesCoarseFirstAndEndsComplete) {
+  SLF_REQUIRE_GL();
+  auto cs = load_cooked_scene(cook(Method::ceob));
+  ASSERT_TRUE(cs) << cs.error();
+  gl::AssetStreamer stream(cs.value().slf, {.frame_budget = 1});
+  // Wait for the loader to have prepared both objects, then one budgeted frame.
+  gl::StreamStats stats;
+  for (int i = 0; i < 2000 && !stream.stats().loading_done; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    stream.update();
+  }
+  stats = stream.stats();
+  ASSERT_TRUE(stats.loading_done);
+  ASSERT_EQ(stats.objects.size(), 2u);
+  for (const gl::ObjectStreamStats& o : stats.objects) {
+    EXPECT_TRUE(o.error.empty()) << o.error;
+    EXPECT_LT(o.resident_layers, o.layers) << o.name << ": a 1-byte budget uploads at most one layer per frame";
+    EXPECT_LT(o.resident, o.wanted);
+  }
+  stream.finish();
+  stats = stream.stats();
+  EXPECT_TRUE(stats.complete);
+  for (const gl::ObjectStreamStats& o : stats.objects) {
+    EXPECT_EQ(o.resident_layers, o.layers) << o.name;
+    EXPECT_EQ(o.resident, o.wanted) << o.name;
+    EXPECT_EQ(o.in_flight, 0u) << o.name;
+  }
+}
+
+// A corrupt or missing asset: the streamer says why, no object is on the GPU, and the scene
+// still draws (every object with its glTF material).
+TEST_F(SceneRenderTest, ACorruptAssetFallsBackWithoutACrash) {
+  SLF_REQUIRE_GL();
+  auto cs = load_cooked_scene(cook(Method::ceob));
+  ASSERT_TRUE(cs) << cs.error();
+  {
+    std::fstream f(cs.value().slf, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    f.write("garbage!", 8);
+  }
+  gl::AssetStreamer stream(cs.value().slf);
+  stream.finish();
+  ASSERT_TRUE(stream.asset_error().has_value());
+  EXPECT_NE(stream.asset_error()->find("scene.slf"), std::string::npos) << *stream.asset_error();
+  EXPECT_EQ(stream.object(0), nullptr);
+  auto renderer = SceneRenderer::create(cs.value());
+  ASSERT_TRUE(renderer);
+  auto target = RenderTarget::create(32, 24);
+  ASSERT_TRUE(target);
+  gl::MaterialLibrary materials;
+  EXPECT_TRUE(renderer.value().draw(target.value(), test_camera(), stream, materials, {}));
+  fs::remove(cs.value().slf);
+  gl::AssetStreamer missing(cs.value().slf);
+  missing.finish();
+  ASSERT_TRUE(missing.asset_error().has_value());
+}
+
+} // namespace
+} // namespace slf::view
