@@ -134,9 +134,9 @@ void hash_samples(Hasher& h, const ObjectSamples& o) {
 // a bake produces change for the same inputs (2: spherical lights cast shadows; the shared-
 // incident estimator pools the guided samples of all directions; 3: the shared-incident GGX
 // sums run on four float lanes, which rounds differently; 4: the BSDF's GGX terms and VNDF
-// sampling in float, bake/ggx_float.h). It works alongside
-// kRawSlfCacheVersion, which versions the file layout.
-constexpr std::int64_t kBakeRevision = 4;
+// sampling in float, trace/ggx_float.h; 5: generated tangents come from the primitive's local
+// space, docs/import.md). It works alongside kRawSlfCacheVersion, which versions the file layout.
+constexpr std::int64_t kBakeRevision = 5;
 
 void hash_params(Hasher& h, const BakeParams& p) {
   h.i64(kBakeRevision);

@@ -127,6 +127,7 @@ std::optional<LocalPrimitive> Importer::decode_primitive(std::size_t mi, std::si
     const auto& nt = model_.materials[static_cast<std::size_t>(p.material)].normalTexture;
     if (nt.index >= 0 && nt.texCoord == 1) local.tangent_texcoord = 1;
   }
+  import::generate_local_tangents(local);
   return local;
 }
 

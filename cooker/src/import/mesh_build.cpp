@@ -124,6 +124,19 @@ std::vector<glm::vec4> generate_tangents(const std::vector<glm::vec3>& p, const 
   return out;
 }
 
+void generate_local_tangents(LocalPrimitive& local) {
+  const std::vector<glm::vec2>& uv = local.tangent_texcoord == 1 ? local.texcoord1 : local.texcoord0;
+  if (local.normals.empty() || !local.tangents.empty() || uv.empty()) return;
+  const std::vector<glm::vec3> faces = area_weighted_normals(local.positions, local.triangles);
+  std::vector<glm::vec3> normals(local.normals.size());
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const glm::vec3 n = unit_or_zero(glm::dvec3(local.normals[i]));
+    normals[i] = n != glm::vec3(0.0f) ? n : faces[i] != glm::vec3(0.0f) ? faces[i] : glm::vec3(0, 0, 1);
+  }
+  local.tangents = generate_tangents(local.positions, normals, uv, local.triangles);
+  local.generated_tangents = true;
+}
+
 void build_primitive(const LocalPrimitive& local, const glm::dmat4& world, MissingNormals missing, Primitive& out,
                      BuildReport& report) {
   const std::size_t nv = local.positions.size();
@@ -202,7 +215,13 @@ void build_primitive(const LocalPrimitive& local, const glm::dmat4& world, Missi
   // Tangents.
   out.tangents.clear();
   const std::vector<glm::vec2>& tuv = local.tangent_texcoord == 1 ? out.texcoord1 : out.texcoord0;
+  out.generated_tangents.clear();
   if (file_normals && !local.tangents.empty()) {
+    // The file's tangents, or those generate_local_tangents gave a primitive without them:
+    // either way a local attribute placed by the node transform (tangents transform like
+    // positions, and M t stays orthogonal to the normal matrix's M^-T n).
+    report.generated_tangents = local.generated_tangents;
+    if (local.generated_tangents) out.generated_tangents = local.tangents;
     out.tangents.resize(nv);
     bool any_bad = false;
     for (std::size_t i = 0; i < nv; ++i) {
@@ -219,6 +238,7 @@ void build_primitive(const LocalPrimitive& local, const glm::dmat4& world, Missi
     }
     if (any_bad) {
       ++report.repaired;
+      out.generated_tangents.clear(); // the frames are no longer the local attribute's
       if (!tuv.empty()) {
         out.tangents = generate_tangents(out.positions, out.normals, tuv, out.indices);
         report.generated_tangents = true;

@@ -27,6 +27,7 @@ struct LocalPrimitive {
   std::vector<glm::vec4> colors;
   std::vector<std::uint32_t> triangles; // a triangle list, every index < positions.size()
   int tangent_texcoord = 0;             // the UV set tangents are generated from
+  bool generated_tangents = false;      // `tangents` came from generate_local_tangents
 };
 
 // glTF primitive mode -> triangle list, per the spec's definitions (section 3.7.2.1):
@@ -53,6 +54,14 @@ struct BuildReport {
 // local.tangent_texcoord when present, else left empty.
 void build_primitive(const LocalPrimitive& local, const glm::dmat4& world, MissingNormals missing, Primitive& out,
                      BuildReport& report);
+
+// Gives a primitive that has NORMAL and a UV set but no TANGENT the tangents a glTF TANGENT
+// attribute would hold: generate_tangents in the primitive's local space, against its unit
+// local normals (the area-weighted face normal where a file normal is zero or not finite).
+// Generated in local space rather than per node instance, they are one attribute of the mesh
+// that the cooked glTF can carry: every instance, the bake and a runtime reading TANGENT then
+// build the same frames (docs/import.md, "Tangents"). Leaves other primitives unchanged.
+void generate_local_tangents(LocalPrimitive& local);
 
 // Generated tangents for a triangle list (exposed for tests): per triangle the UV derivative
 // dP/du (and dP/dv for the handedness), accumulated per vertex weighted by triangle area,

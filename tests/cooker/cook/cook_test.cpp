@@ -254,11 +254,18 @@ TEST_F(CookTest, CookedGltfReferencesTheAssetAndKeepsTheInput) {
     EXPECT_EQ(ext["instances"][0]["object"], mesh);
     EXPECT_EQ(ext["instances"][0]["part"], 0);
   }
-  // Apart from the extension, the document is the input's.
+  // The floor (NORMAL and UVs) carries the bake's tangents in a new buffer; the box (no NORMAL)
+  // none (tests/cooker/cook/cooked_tangents_test.cpp has the rest).
+  EXPECT_TRUE(out["meshes"][0]["primitives"][0]["attributes"].contains("TANGENT"));
+  EXPECT_FALSE(out["meshes"][1]["primitives"][0]["attributes"].contains("TANGENT"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "scene.tangents.bin"));
+  // Apart from the extension and the tangents, the document is the input's.
   json stripped = out;
   stripped["extensionsUsed"].erase(std::find(stripped["extensionsUsed"].begin(), stripped["extensionsUsed"].end(),
                                              "SLFKIT_surface_light_field"));
   for (json& mesh : stripped["meshes"]) mesh["primitives"][0].erase("extensions");
+  stripped["meshes"][0]["primitives"][0]["attributes"].erase("TANGENT");
+  for (const char* array : {"accessors", "bufferViews", "buffers"}) stripped[array].erase(stripped[array].size() - 1);
   EXPECT_EQ(stripped, in);
   // The depfile lists what the cook read.
   ASSERT_GE(report.dependencies.size(), 2u);

@@ -127,7 +127,7 @@ gl::GlResult<CookedScene> load_cooked_scene(const std::filesystem::path& gltf, s
       offset += prims[p].positions.size();
     }
   }
-  return std::move(out);
+  return out;
 }
 
 } // namespace slf::view

@@ -6,9 +6,12 @@
 //
 // The copy is the input document itself, edited in place: every name, extras and extension of
 // the input survives (key order too), and only the primitives of cooked objects gain the
-// extension. A .gltf is written as .gltf with its external buffers and images copied beside
-// it under the same relative URIs (they are inside the scene's folder: the importer checked);
-// a .glb is written as .glb with the same binary chunk.
+// extension; those whose tangents the importer generated also gain them as TANGENT (accessors
+// and buffer views after the input's, in the GLB's binary chunk or a new `<stem>.tangents.bin`),
+// so that a runtime decodes in the bake's frames. A .gltf is written as .gltf with its external
+// buffers and images copied beside it under the same relative URIs (they are inside the
+// scene's folder: the importer checked); a .glb is written as .glb with the input's binary
+// chunk (plus the tangents).
 #pragma once
 
 #include <filesystem>

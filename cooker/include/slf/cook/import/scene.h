@@ -123,6 +123,11 @@ struct Primitive {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;   // unit length; always present
   std::vector<glm::vec4> tangents;  // glTF tangents; empty when the primitive has no UVs
+  // The tangents the importer generated, in the glTF primitive's local space: the TANGENT
+  // attribute the cooked glTF gains so that a runtime builds the bake's frames. Empty when
+  // the file has TANGENT, when it has no NORMAL (glTF then ignores TANGENT: the importer
+  // generates both in world space), or when the generated ones needed repair.
+  std::vector<glm::vec4> generated_tangents;
   std::vector<glm::vec2> texcoord0; // empty when the file has no TEXCOORD_0
   std::vector<glm::vec2> texcoord1; // empty when the file has no TEXCOORD_1
   std::vector<glm::vec4> colors;    // COLOR_0 as linear RGBA (alpha 1 for RGB); may be empty
