@@ -1,6 +1,7 @@
 #include "slf/gl/gpu_object.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 #include <glm/gtc/packing.hpp>
@@ -247,7 +248,7 @@ GlResult<GpuObject> GpuObject::create(const PreparedObject& object, bool all_lay
   if (all_layers)
     for (int p = 0; p < 3; ++p)
       for (std::uint32_t j = 0; j < object.planes[p].layers; ++j) out.upload_layer(object, p, j);
-  return std::move(out);
+  return out;
 }
 
 std::uint64_t GpuObject::upload_layer(const PreparedObject& object, int plane, std::uint32_t layer) {
@@ -288,6 +289,28 @@ void GpuObject::bind(int lod_level) const {
   glNamedBufferSubData(ubo_, 0, sizeof(block), &block);
   glBindBufferBase(GL_UNIFORM_BUFFER, SLF_UBO_OBJECT, ubo_);
   glBindTextureUnit(SLF_UNIT_LOOKUP, lookup_);
+}
+
+double GpuObject::texels_across() const {
+  if (placement_ == PlacementKind::vertex) return std::sqrt(static_cast<double>(vertex_lookup_.size()));
+  return static_cast<double>(std::max(width_, height_));
+}
+
+int GpuObject::lod_levels() const {
+  int levels = 1;
+  for (const Plane& p : planes_) levels = std::max(levels, lod_level_count(p.layers));
+  return levels;
+}
+
+int GpuObject::resident_lod(int lod_level) const {
+  int level = std::max(lod_level, 0);
+  const auto resident_enough = [&](int l) {
+    for (const Plane& p : planes_)
+      if (p.layers > 0 && lod_coefficients(p.layers, l) > p.resident) return false;
+    return true;
+  };
+  while (level < lod_levels() - 1 && !resident_enough(level)) ++level;
+  return level;
 }
 
 GpuMemory GpuObject::memory() const {

@@ -40,8 +40,9 @@ bool parse_vec3(const std::string& text, glm::vec3& out) {
 
 struct Options {
   std::string scene, screenshot, size = "1280x720", look_from, look_at, method, texel = "nearest", view = "radiance";
-  int camera = -1, lod = 0, width = 1280, height = 720;
-  float fov = 45.0f, exposure = 0.0f;
+  std::string lod_text = "auto";
+  int camera = -1, lod = -1, width = 1280, height = 720; // lod -1: chosen per object by screen size
+  float fov = 45.0f, exposure = 0.0f, lod_bias = 0.0f;
   bool no_slf = false;
 };
 
@@ -89,7 +90,8 @@ int screenshot(const Options& o, view::CookedScene& scene) {
   if (!target) return tools::fail(kTool, ExitCode::invalid_arguments, target.error());
   gl::MaterialLibrary materials;
   view::DrawOptions draw;
-  draw.lod_level = o.lod;
+  if (o.lod >= 0) draw.lod_level = o.lod;
+  draw.lod_bias = o.lod_bias;
   draw.texel_mode = o.texel == "bilinear" ? SLF_TEXEL_BILINEAR : SLF_TEXEL_NEAREST;
   draw.debug_view = debug_view_of(o.view);
   draw.slf = !o.no_slf;
@@ -102,13 +104,16 @@ int screenshot(const Options& o, view::CookedScene& scene) {
     return tools::fail(kTool, ExitCode::io, e.what());
   }
   const gl::StreamStats stats = stream.stats();
-  fmt::print(stderr, "wrote {} ({}x{}, {}, LOD {}, {:.1f} KiB on the GPU for {:.1f} KiB of asset planes)\n", o.screenshot, o.width,
-             o.height, method_name(scene.method), o.lod, stats.resident / 1024.0,
+  std::string lods; // the level each object drew at
+  for (int l : renderer.value().drawn_lods()) lods += (lods.empty() ? "" : " ") + (l < 0 ? std::string("-") : std::to_string(l));
+  fmt::print(stderr, "wrote {} ({}x{}, {}, LOD {} [per object: {}], {:.1f} KiB on the GPU for {:.1f} KiB of asset planes)\n",
+             o.screenshot, o.width, o.height, method_name(scene.method), o.lod < 0 ? std::string("auto") : std::to_string(o.lod), lods,
+             static_cast<double>(stats.resident) / 1024.0,
              [&] {
                std::uint64_t bytes = 0;
                for (std::uint32_t i = 0; i < stream.object_count(); ++i)
                  if (const gl::GpuObject* g = stream.object(i)) bytes += g->asset_bytes();
-               return bytes / 1024.0;
+               return static_cast<double>(bytes) / 1024.0;
              }());
   return 0;
 }
@@ -141,7 +146,7 @@ struct WindowState {
   Orbit orbit;
   double mouse_x = 0, mouse_y = 0;
   bool dragging = false;
-  int method_index = 0, lod = 0, view = SLF_VIEW_RADIANCE, texel = SLF_TEXEL_NEAREST, camera = -1;
+  int method_index = 0, lod = -1, view = SLF_VIEW_RADIANCE, texel = SLF_TEXEL_NEAREST, camera = -1;
   bool reload = false;
 };
 
@@ -170,7 +175,7 @@ int window(const Options& o, view::CookedScene& scene) {
     if (action != GLFW_PRESS) return;
     auto& s = *static_cast<WindowState*>(glfwGetWindowUserPointer(w));
     if (key == GLFW_KEY_M) { ++s.method_index; s.reload = true; }
-    if (key == GLFW_KEY_L) s.lod = (s.lod + 1) % 6;
+    if (key == GLFW_KEY_L) s.lod = s.lod >= 5 ? -1 : s.lod + 1; // auto, 0 .. 5, auto
     if (key == GLFW_KEY_V) s.view = (s.view + 1) % 5;
     if (key == GLFW_KEY_B) s.texel = 1 - s.texel;
     if (key == GLFW_KEY_C) ++s.camera;
@@ -223,7 +228,8 @@ int window(const Options& o, view::CookedScene& scene) {
     }
     stream->update();
     view::DrawOptions draw;
-    draw.lod_level = st.lod;
+    if (st.lod >= 0) draw.lod_level = st.lod;
+    draw.lod_bias = o.lod_bias;
     draw.debug_view = st.view;
     draw.texel_mode = st.texel;
     glBeginQuery(GL_TIME_ELAPSED, query);
@@ -247,9 +253,10 @@ int window(const Options& o, view::CookedScene& scene) {
     static const char* views[] = {"radiance", "cluster", "coefficients", "LOD", "residency"};
     glfwSetWindowTitle(win, fmt::format("slf-view: {} | LOD {} | {} | {} | GPU {:.2f} ms | {:.0f}/{:.0f} KiB resident  "
                                         "[M]ethod [L]OD [V]iew [B]ilinear [C]amera",
-                                        method_name(scene.method), st.lod, views[st.view],
+                                        method_name(scene.method), st.lod < 0 ? std::string("auto") : std::to_string(st.lod),
+                                        views[st.view],
                                         st.texel == SLF_TEXEL_BILINEAR ? "bilinear" : "nearest", gpu_ms,
-                                        stats.resident / 1024.0, stats.wanted / 1024.0)
+                                        static_cast<double>(stats.resident) / 1024.0, static_cast<double>(stats.wanted) / 1024.0)
                                 .c_str());
   }
   glDeleteQueries(1, &query);
@@ -273,7 +280,11 @@ int main(int argc, char** argv) {
   app.add_option("--look-at", o.look_at, "Camera target x,y,z");
   app.add_option("--fov", o.fov, "Vertical field of view in degrees (with --look-from)")->check(CLI::Range(0.1f, 179.0f));
   app.add_option("--method", o.method, fmt::format("Show the asset of this method beside the scene ({})", method_names()));
-  app.add_option("--lod", o.lod, "LOD level: each level halves the coefficients decoded")->check(CLI::Range(0, 16));
+  app.add_option("--lod", o.lod_text,
+                 "LOD level 0..16 for every object (each level halves the coefficients decoded), or auto: per object "
+                 "from its size on screen, like a mip level");
+  app.add_option("--lod-bias", o.lod_bias, "With --lod auto: levels added to each object's choice (positive: coarser)")
+      ->check(CLI::Range(-16.0f, 16.0f));
   app.add_option("--texel", o.texel, "Texel placement: nearest or bilinear (four decodes)")->check(CLI::IsMember({"nearest", "bilinear"}));
   app.add_option("--view", o.view, "radiance, cluster, coefficients, lod, residency")
       ->check(CLI::IsMember({"radiance", "cluster", "coefficients", "lod", "residency"}));
@@ -284,6 +295,13 @@ int main(int argc, char** argv) {
     if (std::sscanf(o.size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 1 || o.height < 1 || o.width > 16384 ||
         o.height > 16384)
       throw CLI::ValidationError("--size", fmt::format("'{}' is not WxH with 1..16384 per side", o.size));
+    if (o.lod_text != "auto") {
+      int level = -1;
+      char tail = 0;
+      if (std::sscanf(o.lod_text.c_str(), "%d%c", &level, &tail) != 1 || level < 0 || level > 16)
+        throw CLI::ValidationError("--lod", fmt::format("'{}' is neither auto nor a level 0..16", o.lod_text));
+      o.lod = level;
+    }
     if (o.look_from.empty() != o.look_at.empty()) throw CLI::ValidationError("--look-from and --look-at go together");
     glm::vec3 v;
     if (!o.look_from.empty() && (!parse_vec3(o.look_from, v) || !parse_vec3(o.look_at, v)))

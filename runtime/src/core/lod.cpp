@@ -1,8 +1,18 @@
 #include "slf/core/lod.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace slf {
+
+int choose_lod_level(double texels_across, double pixels_across, double bias, int levels) {
+  const int coarsest = std::max(levels, 1) - 1;
+  if (!std::isfinite(texels_across) || !std::isfinite(pixels_across) || !std::isfinite(bias) || !(texels_across > 0.0))
+    return 0;
+  if (!(pixels_across > 0.0)) return coarsest;
+  const double level = std::floor(std::log2(texels_across / pixels_across) + bias);
+  return static_cast<int>(std::clamp(level, 0.0, static_cast<double>(coarsest)));
+}
 
 std::uint32_t lod_budget(const EncodedPlane& plane) {
   std::size_t budget = 0;

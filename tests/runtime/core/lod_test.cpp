@@ -1,5 +1,8 @@
 #include "slf/core/lod.h"
 
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "slf/decode/decode.h"
@@ -43,6 +46,24 @@ EncodedPlane tiny_ksvd() {
   p.coefficients = {{2, 4.0f}, {0, -2.0f}, {1, 1.0f}, {1, 3.0f}, {0, 0.5f}};
   p.coefficient_offset = {0, 3, 3, 5}; // HRDF 1 has no coefficients
   return p;
+}
+
+TEST(Lod, LevelChoiceFollowsScreenSizeLikeAMip) {
+  // One texel per pixel or more pixels: full detail; each halving of the pixels: one level.
+  EXPECT_EQ(choose_lod_level(64, 64, 0.0, 5), 0);
+  EXPECT_EQ(choose_lod_level(64, 640, 0.0, 5), 0);
+  EXPECT_EQ(choose_lod_level(64, 33, 0.0, 5), 0);
+  EXPECT_EQ(choose_lod_level(64, 32, 0.0, 5), 1);
+  EXPECT_EQ(choose_lod_level(64, 16, 0.0, 5), 2);
+  EXPECT_EQ(choose_lod_level(64, 1, 0.0, 5), 4);  // clamped to the coarsest of 5 levels
+  EXPECT_EQ(choose_lod_level(64, 16, 1.0, 5), 3); // a bias shifts it
+  EXPECT_EQ(choose_lod_level(64, 16, -1.5, 5), 0);
+  EXPECT_EQ(choose_lod_level(64, 0, 0.0, 5), 4);  // off screen: the coarsest
+  EXPECT_EQ(choose_lod_level(64, 16, 0.0, 1), 0); // a plane with one level
+  EXPECT_EQ(choose_lod_level(64, 16, 0.0, 0), 0);
+  EXPECT_EQ(choose_lod_level(std::nan(""), 16, 0.0, 5), 0);
+  EXPECT_EQ(choose_lod_level(64, std::numeric_limits<double>::infinity(), 0.0, 5), 0);
+  EXPECT_EQ(choose_lod_level(0, 16, 0.0, 5), 0);
 }
 
 TEST(Lod, TruncationKeepsTheLeadingCoefficientsOfEveryHrdf) {

@@ -13,6 +13,7 @@
 #include "gl_test_util.h"
 #include "slf/cook/cook/cook.h"
 #include "slf/cook/trace/embree_scene.h"
+#include "slf/core/lod.h"
 #include "slf/decode/decode.h"
 #include "slf/format/slf_reader.h"
 #include "slf/math/concentric_map.h"
@@ -29,8 +30,8 @@ using cook::testing::GltfBuilder;
 using cook::testing::kUShort;
 using nlohmann::json;
 
-// A glossy floor (texel placement through TEXCOORD_0, no TANGENT: the importer generates them)
-// and a box without UVs (vertex placement, normal-only frames) under a point light.
+// A glossy floor (texel placement through TEXCOORD_0, no TANGENT: the importer generates them
+// and the cooked glTF carries them) and a box without UVs (vertex placement, normal-only frames) under a point light.
 fs::path write_scene(const fs::path& dir) {
   GltfBuilder b;
   const int fp = b.floats({-1, 0, -1, 1, 0, -1, 1, 0, 1, -1, 0, 1}, "VEC3", 3);
@@ -145,10 +146,13 @@ struct Comparison {
   int pixels = 0, mismatches = 0;
 };
 
+// `lod`: the level every object drew at; the reference decodes the same prefix of coefficients.
 Comparison compare_view(const CookedScene& cs, const cook::RgbImage& image, const cook::PinholeCamera& cam,
-                        bool ignore_tangents) {
-  const auto asset = load_asset(cs.slf);
+                        bool ignore_tangents, int lod = 0) {
+  auto asset = load_asset(cs.slf);
   EXPECT_TRUE(asset) << (asset ? "" : asset.error().message());
+  for (SlfObject& o : asset.value().objects)
+    for (auto& plane : o.planes) plane.encoded = truncate_to_lod(plane.encoded, lod_coefficients(lod_budget(plane.encoded), lod));
   const cook::EmbreeScene geometry(cs.scene);
   const glm::vec3 w = glm::normalize(cam.look_at - cam.position);
   const glm::vec3 u = glm::normalize(glm::cross(w, cam.up)), v = glm::cross(u, w);
@@ -178,7 +182,8 @@ Comparison compare_view(const CookedScene& cs, const cook::RgbImage& image, cons
   return c;
 }
 
-cook::RgbImage render(const CookedScene& cs, const cook::PinholeCamera& cam, const DrawOptions& options, int w = 96, int h = 72) {
+cook::RgbImage render(const CookedScene& cs, const cook::PinholeCamera& cam, const DrawOptions& options, int w = 96, int h = 72,
+                      std::vector<int>* lods = nullptr) {
   auto renderer = SceneRenderer::create(cs);
   EXPECT_TRUE(renderer) << (renderer ? "" : renderer.error());
   gl::AssetStreamer stream(cs.slf);
@@ -188,6 +193,7 @@ cook::RgbImage render(const CookedScene& cs, const cook::PinholeCamera& cam, con
   gl::MaterialLibrary materials;
   auto drawn = renderer.value().draw(target.value(), cam, stream, materials, options);
   EXPECT_TRUE(drawn) << (drawn ? "" : drawn.error());
+  if (lods) *lods = renderer.value().drawn_lods();
   return target.value().read();
 }
 
@@ -225,6 +231,7 @@ TEST_F(SceneRenderTest, OnlyTheBakesTangentFramesMatchTheReference) {
   SLF_REQUIRE_GL();
   auto cs = load_cooked_scene(cook(Method::ceob));
   ASSERT_TRUE(cs) << cs.error();
+  EXPECT_EQ(cs.value().scene.stats.generated_tangents, 0u); // the floor's come from the cooked glTF
   const cook::PinholeCamera cam = test_camera();
   const Comparison stored = compare_view(cs.value(), render(cs.value(), cam, {}), cam, false);
   DrawOptions other;
@@ -233,6 +240,40 @@ TEST_F(SceneRenderTest, OnlyTheBakesTangentFramesMatchTheReference) {
   EXPECT_LT(stored.mean_error, 1e-3 * stored.max_value);
   EXPECT_GT(derived.mean_error, 10.0 * stored.mean_error) << "other frames should move the highlights";
   EXPECT_GT(derived.mismatches, stored.mismatches + stored.pixels / 10);
+}
+
+// LOD: a fixed level draws exactly the first ceil(T / 2^l) coefficients (the rendered view
+// matches the reference decode of that prefix); unset, each object's level follows its size on
+// screen like a mip level, and a bias shifts it.
+TEST_F(SceneRenderTest, LodLevelsDrawTheirPrefixAndFollowTheScreenSize) {
+  SLF_REQUIRE_GL();
+  auto cs = load_cooked_scene(cook(Method::ceob));
+  ASSERT_TRUE(cs) << cs.error();
+  const cook::PinholeCamera cam = test_camera();
+  DrawOptions fixed;
+  fixed.lod_level = 1;
+  std::vector<int> lods;
+  const cook::RgbImage coarse = render(cs.value(), cam, fixed, 96, 72, &lods);
+  EXPECT_EQ(lods, (std::vector<int>{1, 1}));
+  const Comparison at1 = compare_view(cs.value(), coarse, cam, false, 1);
+  EXPECT_LT(at1.mean_error, 1e-3 * at1.max_value);
+  const Comparison vs0 = compare_view(cs.value(), coarse, cam, false, 0);
+  EXPECT_GT(vs0.mean_error, 10.0 * at1.mean_error) << "level 1 must drop coefficients";
+
+  // Near: the 8-texel floor covers far more than 8 pixels: level 0 for both objects.
+  render(cs.value(), cam, {}, 96, 72, &lods);
+  EXPECT_EQ(lods, (std::vector<int>{0, 0}));
+  // Far (the floor's 2.8 m diagonal on about 3 pixels of 72): coarser levels, and a bias adds one
+  // (up to the coarsest).
+  cook::PinholeCamera far = cam;
+  far.position = cam.look_at + 60.0f * (cam.position - cam.look_at);
+  std::vector<int> far_lods, biased;
+  render(cs.value(), far, {}, 96, 72, &far_lods);
+  EXPECT_GE(far_lods[0], 1);
+  DrawOptions bias;
+  bias.lod_bias = -8.0f;
+  render(cs.value(), far, bias, 96, 72, &biased);
+  EXPECT_EQ(biased, (std::vector<int>{0, 0}));
 }
 
 // Streaming: with a budget of one layer per frame only the coarse layers are resident after
@@ -255,6 +296,24 @@ TEST_F(SceneRenderTest, StreamingGoesCoarseFirstAndEndsComplete) {
     EXPECT_TRUE(o.error.empty()) << o.error;
     EXPECT_LT(o.resident_layers, o.layers) << o.name << ": a 1-byte budget uploads at most one layer per frame";
     EXPECT_LT(o.resident, o.wanted);
+  }
+  // What draws meanwhile is the finest level the resident layers hold in full: once every
+  // plane has its first layer (one layer per frame, coarse first), a coarse level.
+  const auto all_have_a_layer = [&] {
+    for (std::uint32_t i = 0; i < stream.object_count(); ++i)
+      for (int p = 0; p < 3; ++p)
+        if (stream.object(i) == nullptr || stream.object(i)->resident_layers(p) == 0) return false;
+    return true;
+  };
+  for (int frame = 0; frame < 6 && !all_have_a_layer(); ++frame) stream.update();
+  ASSERT_TRUE(all_have_a_layer());
+  ASSERT_FALSE(stream.stats().complete);
+  for (std::uint32_t i = 0; i < stream.object_count(); ++i) {
+    const gl::GpuObject* g = stream.object(i);
+    ASSERT_NE(g, nullptr);
+    const int level = g->resident_lod(0);
+    EXPECT_GT(level, 0);
+    for (int p = 0; p < 3; ++p) EXPECT_LE(lod_coefficients(g->layers(p), level), g->resident_layers(p));
   }
   stream.finish();
   stats = stream.stats();

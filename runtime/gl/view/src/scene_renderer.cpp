@@ -7,6 +7,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "slf/core/lod.h"
+
 namespace slf::view {
 namespace {
 
@@ -46,7 +48,7 @@ gl::GlResult<RenderTarget> RenderTarget::create(int width, int height) {
   glNamedFramebufferRenderbuffer(t.fbo_, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth_);
   if (glCheckNamedFramebufferStatus(t.fbo_, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     return gl::GlResult<RenderTarget>::failure("render target: the RGBA32F framebuffer is incomplete");
-  return std::move(t);
+  return t;
 }
 
 RenderTarget::RenderTarget(RenderTarget&& o) noexcept { *this = std::move(o); }
@@ -118,6 +120,14 @@ gl::GlResult<SceneRenderer> SceneRenderer::create(const CookedScene& scene) {
         r.lo_ = glm::min(r.lo_, out.position);
         r.hi_ = glm::max(r.hi_, out.position);
       }
+      if (m.object >= 0) {
+        const auto o = static_cast<std::size_t>(m.object);
+        if (r.object_bounds_.size() <= o) r.object_bounds_.resize(o + 1);
+        for (const glm::vec3& q : p.positions) {
+          r.object_bounds_[o].lo = glm::min(r.object_bounds_[o].lo, q);
+          r.object_bounds_[o].hi = glm::max(r.object_bounds_[o].hi, q);
+        }
+      }
       m.vertices = static_cast<GLsizei>(vertices.size());
       glCreateBuffers(1, &m.vbo);
       glNamedBufferStorage(m.vbo, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)), vertices.data(), 0);
@@ -140,7 +150,7 @@ gl::GlResult<SceneRenderer> SceneRenderer::create(const CookedScene& scene) {
       r.meshes_.push_back(m);
     }
   }
-  return std::move(r);
+  return r;
 }
 
 SceneRenderer::SceneRenderer(SceneRenderer&& o) noexcept { *this = std::move(o); }
@@ -151,6 +161,8 @@ SceneRenderer& SceneRenderer::operator=(SceneRenderer&& o) noexcept {
     scene_ = o.scene_;
     meshes_ = std::move(o.meshes_);
     o.meshes_.clear();
+    object_bounds_ = std::move(o.object_bounds_);
+    drawn_lods_ = std::move(o.drawn_lods_);
     lo_ = o.lo_;
     hi_ = o.hi_;
   }
@@ -199,11 +211,31 @@ gl::GlResult<bool> SceneRenderer::draw(const RenderTarget& target, const cook::P
   const float distance = glm::length(camera.position - centre);
   const float near_plane = std::max(1e-4f * radius, (distance - radius) * 0.5f);
   const float far_plane = distance + 2.0f * radius;
-  const glm::mat4 proj = glm::perspective(camera.vertical_fov, static_cast<float>(target.width()) / target.height(),
+  const glm::mat4 proj = glm::perspective(camera.vertical_fov, static_cast<float>(target.width()) / static_cast<float>(target.height()),
                                           near_plane, far_plane);
   const glm::mat4 view = glm::lookAt(camera.position, camera.look_at, camera.up);
   const glm::mat4 view_proj = proj * view;
   materials.bind_sh_table();
+
+  // Each object's level, as a mip level is picked: its sample grid across against the pixels
+  // its bounding sphere covers (the projected diameter), then no finer than what is resident.
+  drawn_lods_.assign(stream.object_count(), -1);
+  const float pixels_per_unit = static_cast<float>(target.height()) / (2.0f * std::tan(0.5f * camera.vertical_fov));
+  for (std::uint32_t o = 0; o < stream.object_count() && options.slf; ++o) {
+    const gl::GpuObject* object = stream.object(o);
+    if (object == nullptr || o >= object_bounds_.size()) continue;
+    int level = 0;
+    if (options.lod_level) {
+      level = *options.lod_level;
+    } else {
+      const Bounds& b = object_bounds_[o];
+      const float r = 0.5f * glm::length(b.hi - b.lo);
+      const float d = glm::dot(0.5f * (b.lo + b.hi) - camera.position, glm::normalize(camera.look_at - camera.position));
+      const double pixels = d + r <= 0.0f ? 0.0 : d <= r ? 1e30 : 2.0 * r * pixels_per_unit / d;
+      level = choose_lod_level(object->texels_across(), pixels, options.lod_bias, object->lod_levels());
+    }
+    drawn_lods_[o] = object->resident_lod(level);
+  }
   GLuint current = 0;
   for (Mesh& m : meshes_) {
     const gl::GpuObject* object = options.slf && m.object >= 0 ? stream.object(static_cast<std::uint32_t>(m.object)) : nullptr;
@@ -221,14 +253,15 @@ gl::GlResult<bool> SceneRenderer::draw(const RenderTarget& target, const cook::P
     glUniform1i(prog.uniform("slf_has_tangent"), m.has_tangent && !options.ignore_tangents);
     glUniform1i(prog.uniform("slf_texel_mode"), options.texel_mode);
     glUniform1i(prog.uniform("slf_debug_view"), options.debug_view);
-    glUniform1i(prog.uniform("slf_lod_level"), options.lod_level);
+    const int lod = object != nullptr ? drawn_lods_[static_cast<std::size_t>(m.object)] : 0;
+    glUniform1i(prog.uniform("slf_lod_level"), lod);
     glUniform4fv(prog.uniform("slf_base_color"), 1, glm::value_ptr(m.base_color));
     glUniform1i(prog.uniform("slf_has_base_texture"), 0);
     glUniform3fv(prog.uniform("slf_emission"), 1, glm::value_ptr(m.emission));
     if (object != nullptr) {
       glUniform1i(prog.uniform("slf_uv_set"), object->uv_set());
       if (object->placement() == PlacementKind::vertex && !m.hrdfs_set) set_vertex_hrdfs(m, *object);
-      object->bind(options.lod_level);
+      object->bind(lod);
     }
     glBindVertexArray(m.vao);
     glDrawArrays(GL_TRIANGLES, 0, m.vertices);

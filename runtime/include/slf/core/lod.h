@@ -38,6 +38,15 @@ constexpr int lod_level_count(std::uint32_t budget) {
   return levels;
 }
 
+// The level to draw an object at, picked the way a GPU picks a mip level: one level coarser
+// for every halving of the screen pixels per texel. `texels_across` is the object's sample
+// grid across (a texel grid's larger side; the square root of a vertex count), `pixels_across`
+// its projected size on screen; `bias` shifts the choice (positive: coarser). The result is
+// floor(log2(texels_across / pixels_across) + bias) clamped to 0 .. levels - 1; an object that
+// covers no pixels (pixels_across <= 0, behind the camera) gets the coarsest level, and
+// non-finite inputs give level 0.
+int choose_lod_level(double texels_across, double pixels_across, double bias, int levels);
+
 // T of the comment above: the largest coefficient count of any HRDF (0 for an empty plane).
 std::uint32_t lod_budget(const EncodedPlane& plane);
 

@@ -76,6 +76,9 @@ public:
   Method method() const { return planes_[0].method; }
   PlacementKind placement() const { return placement_; }
   int uv_set() const { return uv_set_; }
+  // Its samples across, for LOD selection: a texel grid's larger side, the square root of a
+  // vertex count.
+  double texels_across() const;
   // Vertex placement: the HRDF of each vertex of the object, primitive by primitive (the sample
   // lookup, kept on the CPU for the vertex attributes); empty for a texel grid.
   const std::vector<std::int32_t>& vertex_lookup() const { return vertex_lookup_; }
@@ -84,6 +87,11 @@ public:
   // `lod_level`: each plane decodes at most ceil(T / 2^l) coefficients per HRDF (T its largest
   // count, slf/core/lod.h) and only the layers that are resident.
   void bind(int lod_level) const;
+  // The LOD levels of the object (the most of any plane, slf/core/lod.h).
+  int lod_levels() const;
+  // The finest level at or above `lod_level` that the resident layers can draw in full: what
+  // bind() effectively decodes while layers are still streaming in.
+  int resident_lod(int lod_level) const;
   GpuMemory memory() const;
   std::uint64_t asset_bytes() const { return asset_bytes_; }
 

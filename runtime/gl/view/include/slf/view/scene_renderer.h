@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <epoxy/gl.h>
@@ -20,7 +21,11 @@
 namespace slf::view {
 
 struct DrawOptions {
-  int lod_level = 0;                      // the LOD level every object draws at (a bias)
+  // The LOD level every object draws at; unset, each object's level is chosen from its size on
+  // screen like a mip level (slf::choose_lod_level), shifted by lod_bias. Either way an object
+  // draws no finer than its resident layers allow (GpuObject::resident_lod).
+  std::optional<int> lod_level;
+  float lod_bias = 0.0f;
   int texel_mode = SLF_TEXEL_NEAREST;     // or SLF_TEXEL_BILINEAR
   int debug_view = SLF_VIEW_RADIANCE;     // SLF_VIEW_*
   bool slf = true;                        // false: every object with its glTF material
@@ -65,6 +70,8 @@ public:
 
   glm::vec3 bounds_lo() const { return lo_; }
   glm::vec3 bounds_hi() const { return hi_; }
+  // The LOD level each asset object drew at in the last draw (-1: not drawn with its SLF).
+  const std::vector<int>& drawn_lods() const { return drawn_lods_; }
 
 private:
   struct Mesh {
@@ -79,8 +86,13 @@ private:
   SceneRenderer() = default;
   void release();
   void set_vertex_hrdfs(Mesh& m, const gl::GpuObject& object) const;
+  struct Bounds {
+    glm::vec3 lo{INFINITY}, hi{-INFINITY};
+  };
   const CookedScene* scene_ = nullptr;
   std::vector<Mesh> meshes_;
+  std::vector<Bounds> object_bounds_; // per asset object, of its primitives
+  std::vector<int> drawn_lods_;
   glm::vec3 lo_{0.0f}, hi_{0.0f};
 };
 
