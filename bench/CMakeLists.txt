@@ -24,3 +24,9 @@ add_executable(slf-format-bench format_bench.cpp)
 target_link_libraries(slf-format-bench PRIVATE slf::cooker fmt::fmt)
 slf_target_defaults(slf-format-bench)
 target_compile_options(slf-format-bench PRIVATE -Wno-conversion -Wno-shadow)
+
+# slf-gpu-bench: the GPU runtime's frame times, image PSNR, bytes and streaming times
+# (docs/runtime.md, "Measured"), headless through EGL.
+add_executable(slf-gpu-bench gpu_bench.cpp)
+target_link_libraries(slf-gpu-bench PRIVATE slf::view CLI11::CLI11 fmt::fmt)
+slf_target_defaults(slf-gpu-bench)

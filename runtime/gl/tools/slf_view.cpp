@@ -20,6 +20,7 @@
 #include "slf/gl/headless_context.h" // epoxy before GLFW: it must come before any GL header
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+#include "slf/cook/render/image_compare.h"
 #include "slf/gl/program.h"
 #include "slf/tool/tool.h"
 #include "slf/view/scene_renderer.h"
@@ -39,8 +40,9 @@ bool parse_vec3(const std::string& text, glm::vec3& out) {
 }
 
 struct Options {
-  std::string scene, screenshot, size = "1280x720", look_from, look_at, method, texel = "nearest", view = "radiance";
-  std::string lod_text = "auto";
+  std::string scene, screenshot, size = "1280x720", look_from, look_at, method, texel = "bilinear", view = "radiance";
+  std::string lod_text = "auto", compare;
+  int supersample = 1;
   int camera = -1, lod = -1, width = 1280, height = 720; // lod -1: chosen per object by screen size
   float fov = 45.0f, exposure = 0.0f, lod_bias = 0.0f;
   bool no_slf = false;
@@ -69,52 +71,95 @@ cook::PinholeCamera initial_camera(const Options& o, const view::CookedScene& s,
   return cook::framing_camera(r.bounds_lo(), r.bounds_hi());
 }
 
-int screenshot(const Options& o, view::CookedScene& scene) {
-  auto context = gl::HeadlessContext::create();
-  if (!context) return tools::fail(kTool, ExitCode::internal, fmt::format("no headless OpenGL 4.5 context: {}", context.error()));
-  if (auto check = gl::check_context(); !check) return tools::fail(kTool, ExitCode::internal, check.error());
+// One method's view of the scene, N x N supersampled and box-filtered when o.supersample > 1
+// (the pixel integral slf-render estimates). Warnings name objects that draw their glTF
+// material; `report` gets the LOD levels drawn and the GPU bytes.
+struct Shot {
+  cook::RgbImage image;
+  std::string report;
+};
+
+gl::GlResult<Shot> render_shot(const Options& o, const view::CookedScene& scene, const cook::PinholeCamera& camera,
+                               gl::MaterialLibrary& materials) {
   auto renderer = view::SceneRenderer::create(scene);
-  if (!renderer) return tools::fail(kTool, ExitCode::invalid_input, renderer.error());
-  cook::PinholeCamera camera;
-  try {
-    camera = initial_camera(o, scene, renderer.value());
-  } catch (const std::invalid_argument& e) {
-    return tools::fail(kTool, ExitCode::invalid_arguments, fmt::format("--camera: {}", e.what()));
-  }
+  if (!renderer) return gl::GlResult<Shot>::failure(renderer.error());
   gl::AssetStreamer stream(scene.slf);
   stream.finish();
   if (stream.asset_error()) tools::warn(kTool, fmt::format("{}: every object draws its glTF material", *stream.asset_error()));
   for (const gl::ObjectStreamStats& s : stream.stats().objects)
     if (!s.error.empty()) tools::warn(kTool, fmt::format("{}: draws its glTF material", s.error));
-  auto target = view::RenderTarget::create(o.width, o.height);
-  if (!target) return tools::fail(kTool, ExitCode::invalid_arguments, target.error());
-  gl::MaterialLibrary materials;
+  auto target = view::RenderTarget::create(o.width * o.supersample, o.height * o.supersample);
+  if (!target) return gl::GlResult<Shot>::failure(target.error());
   view::DrawOptions draw;
   if (o.lod >= 0) draw.lod_level = o.lod;
-  draw.lod_bias = o.lod_bias;
+  draw.lod_bias = o.lod_bias - std::log2(static_cast<float>(o.supersample)); // LOD by the final pixels
   draw.texel_mode = o.texel == "bilinear" ? SLF_TEXEL_BILINEAR : SLF_TEXEL_NEAREST;
   draw.debug_view = debug_view_of(o.view);
   draw.slf = !o.no_slf;
   if (auto drawn = renderer.value().draw(target.value(), camera, stream, materials, draw); !drawn)
-    return tools::fail(kTool, ExitCode::internal, drawn.error());
-  const cook::RgbImage image = target.value().read();
+    return gl::GlResult<Shot>::failure(drawn.error());
+  Shot shot;
+  shot.image = cook::box_filter(target.value().read(), o.supersample);
+  std::string lods; // the level each object drew at
+  for (int l : renderer.value().drawn_lods()) lods += (lods.empty() ? "" : " ") + (l < 0 ? std::string("-") : std::to_string(l));
+  std::uint64_t asset_bytes = 0;
+  for (std::uint32_t i = 0; i < stream.object_count(); ++i)
+    if (const gl::GpuObject* g = stream.object(i)) asset_bytes += g->asset_bytes();
+  shot.report = fmt::format("{}, LOD {} [per object: {}], {:.1f} KiB on the GPU for {:.1f} KiB of asset planes", method_name(scene.method),
+                            o.lod < 0 ? std::string("auto") : std::to_string(o.lod), lods,
+                            static_cast<double>(stream.stats().resident) / 1024.0, static_cast<double>(asset_bytes) / 1024.0);
+  return shot;
+}
+
+int screenshot(const Options& o, view::CookedScene& scene) {
+  auto context = gl::HeadlessContext::create();
+  if (!context) return tools::fail(kTool, ExitCode::internal, fmt::format("no headless OpenGL 4.5 context: {}", context.error()));
+  if (auto check = gl::check_context(); !check) return tools::fail(kTool, ExitCode::internal, check.error());
+  cook::PinholeCamera camera;
+  try {
+    auto renderer = view::SceneRenderer::create(scene); // for the framing camera's bounds
+    if (!renderer) return tools::fail(kTool, ExitCode::invalid_input, renderer.error());
+    camera = initial_camera(o, scene, renderer.value());
+  } catch (const std::invalid_argument& e) {
+    return tools::fail(kTool, ExitCode::invalid_arguments, fmt::format("--camera: {}", e.what()));
+  }
+  gl::MaterialLibrary materials;
+  cook::RgbImage image;
+  if (o.compare.empty()) {
+    auto shot = render_shot(o, scene, camera, materials);
+    if (!shot) return tools::fail(kTool, ExitCode::internal, shot.error());
+    image = std::move(shot.value().image);
+    fmt::print(stderr, "wrote {} ({}x{}, {})\n", o.screenshot, o.width, o.height, shot.value().report);
+  } else {
+    // The path-traced reference, then every method beside the scene, on one strip.
+    std::vector<cook::RgbImage> tiles;
+    try {
+      tiles.push_back(cook::read_pfm(o.compare));
+    } catch (const std::exception& e) {
+      return tools::fail(kTool, ExitCode::invalid_input, e.what());
+    }
+    if (tiles[0].width != o.width || tiles[0].height != o.height)
+      return tools::fail(kTool, ExitCode::invalid_arguments,
+                         fmt::format("{}: {}x{}, but --size is {}x{}", o.compare, tiles[0].width, tiles[0].height, o.width, o.height));
+    std::string order = "reference";
+    for (Method m : scene.methods) {
+      auto cooked = view::load_cooked_scene(scene.gltf, m);
+      if (!cooked) return tools::fail(kTool, ExitCode::invalid_input, cooked.error());
+      auto shot = render_shot(o, cooked.value(), camera, materials);
+      if (!shot) return tools::fail(kTool, ExitCode::internal, shot.error());
+      fmt::print(stderr, "{:>5}: image PSNR {:.2f} dB against {} ({})\n", method_name(m), cook::image_psnr(shot.value().image, tiles[0]),
+                 o.compare, shot.value().report);
+      tiles.push_back(std::move(shot.value().image));
+      order += fmt::format(", {}", method_name(m));
+    }
+    image = cook::side_by_side(tiles);
+    fmt::print(stderr, "wrote {} (left to right: {})\n", o.screenshot, order);
+  }
   try {
     cook::write_image(o.screenshot, image, cook::image_format_for(o.screenshot), o.exposure);
   } catch (const std::runtime_error& e) {
     return tools::fail(kTool, ExitCode::io, e.what());
   }
-  const gl::StreamStats stats = stream.stats();
-  std::string lods; // the level each object drew at
-  for (int l : renderer.value().drawn_lods()) lods += (lods.empty() ? "" : " ") + (l < 0 ? std::string("-") : std::to_string(l));
-  fmt::print(stderr, "wrote {} ({}x{}, {}, LOD {} [per object: {}], {:.1f} KiB on the GPU for {:.1f} KiB of asset planes)\n",
-             o.screenshot, o.width, o.height, method_name(scene.method), o.lod < 0 ? std::string("auto") : std::to_string(o.lod), lods,
-             static_cast<double>(stats.resident) / 1024.0,
-             [&] {
-               std::uint64_t bytes = 0;
-               for (std::uint32_t i = 0; i < stream.object_count(); ++i)
-                 if (const gl::GpuObject* g = stream.object(i)) bytes += g->asset_bytes();
-               return static_cast<double>(bytes) / 1024.0;
-             }());
   return 0;
 }
 
@@ -146,7 +191,7 @@ struct WindowState {
   Orbit orbit;
   double mouse_x = 0, mouse_y = 0;
   bool dragging = false;
-  int method_index = 0, lod = -1, view = SLF_VIEW_RADIANCE, texel = SLF_TEXEL_NEAREST, camera = -1;
+  int method_index = 0, lod = -1, view = SLF_VIEW_RADIANCE, texel = SLF_TEXEL_BILINEAR, camera = -1;
   bool reload = false;
 };
 
@@ -290,6 +335,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"radiance", "cluster", "coefficients", "lod", "residency"}));
   app.add_option("--exposure", o.exposure, "PNG and window: scale by 2^EV before the sRGB curve");
   app.add_flag("--no-slf", o.no_slf, "Draw every object with its glTF material");
+  app.add_option("--supersample", o.supersample, "Screenshots: N x N samples per pixel, box-filtered (slf-render integrates pixels)")
+      ->check(CLI::Range(1, 8));
+  app.add_option("--compare", o.compare,
+                 "Screenshots: slf-render's .pfm of the same view; writes it and every method of the scene side by side and "
+                 "prints each method's image PSNR against it");
   try {
     app.parse(argc, argv);
     if (std::sscanf(o.size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 1 || o.height < 1 || o.width > 16384 ||
@@ -307,6 +357,7 @@ int main(int argc, char** argv) {
     if (!o.look_from.empty() && (!parse_vec3(o.look_from, v) || !parse_vec3(o.look_at, v)))
       throw CLI::ValidationError("--look-from/--look-at", "not x,y,z");
     if (!o.screenshot.empty()) cook::image_format_for(o.screenshot);
+    if (!o.compare.empty() && o.screenshot.empty()) throw CLI::ValidationError("--compare", "needs --screenshot");
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return static_cast<int>(rc == 0 ? ExitCode::success : ExitCode::invalid_arguments);

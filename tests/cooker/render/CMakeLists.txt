@@ -1,4 +1,4 @@
-target_sources(slf_cooker_tests PRIVATE render_test.cpp)
+target_sources(slf_cooker_tests PRIVATE render_test.cpp image_compare_test.cpp)
 
 add_test(NAME slf_render_cli COMMAND ${CMAKE_COMMAND}
   -DSLF_RENDER=$<TARGET_FILE:slf-render> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_render_cli

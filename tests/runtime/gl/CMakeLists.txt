@@ -15,3 +15,9 @@ target_compile_definitions(slf_runtime_gl_tests PRIVATE SLF_GLSLANG="${SLF_GLSLA
 slf_target_defaults(slf_runtime_gl_tests)
 target_compile_options(slf_runtime_gl_tests PRIVATE -Wno-conversion -Wno-shadow)
 gtest_discover_tests(slf_runtime_gl_tests TEST_PREFIX "runtime.gl." PROPERTIES LABELS "unit;gl" DISCOVERY_TIMEOUT 60)
+
+add_test(NAME slf_view_cli COMMAND ${CMAKE_COMMAND}
+  -DSLF_VIEW=$<TARGET_FILE:slf-view> -DSLF_COOK=$<TARGET_FILE:slf-cook> -DSLF_RENDER=$<TARGET_FILE:slf-render>
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_view_cli -DSAMPLES=${PROJECT_SOURCE_DIR}/tests/data/gltf-samples
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/slf_view_cli_test.cmake)
+set_tests_properties(slf_view_cli PROPERTIES LABELS "cli;gl")

@@ -89,7 +89,7 @@ protected:
 // the nearest texel's (texel grid) or the barycentric blend of the three vertex HRDFs (vertex
 // placement), bilinear between direction cells as the textures filter.
 glm::vec3 reference_radiance(const SlfObject& o, const cook::SurfaceHit& hit, glm::vec3 eye, const CookedScene& cs,
-                             bool ignore_tangents) {
+                             bool ignore_tangents, bool bilinear) {
   const TangentFrame f = hit.has_tangent && !ignore_tangents ? frame_from_normal_tangent(hit.normal, hit.tangent)
                                                              : frame_from_normal(hit.normal);
   const glm::vec3 w = f.to_local(glm::normalize(eye - hit.position));
@@ -119,6 +119,26 @@ glm::vec3 reference_radiance(const SlfObject& o, const cook::SurfaceHit& hit, gl
     }
     return ycbcr_to_rgb(ycc);
   };
+  if (o.placement.kind == PlacementKind::texel_grid && bilinear) {
+    // The four texels around the point, weighted bilinearly; uncovered ones drop out and the
+    // rest renormalise (as slf_material.frag does).
+    const glm::ivec2 size(o.placement.width, o.placement.height);
+    const glm::vec2 c = hit.uv[o.placement.uv_set] * glm::vec2(size) - 0.5f;
+    const glm::ivec2 base(static_cast<int>(std::floor(c.x)), static_cast<int>(std::floor(c.y)));
+    const glm::vec2 f = c - glm::vec2(base);
+    glm::vec3 sum(0.0f);
+    float total = 0.0f;
+    for (int k = 0; k < 4; ++k) {
+      const glm::ivec2 off(k & 1, k >> 1);
+      const glm::ivec2 at = glm::clamp(base + off, glm::ivec2(0), size - 1);
+      const int i = o.placement.lookup[static_cast<std::size_t>(at.y) * o.placement.width + at.x];
+      const float wk = (off.x ? f.x : 1.0f - f.x) * (off.y ? f.y : 1.0f - f.y);
+      if (i < 0 || wk <= 0.0f) continue;
+      sum += wk * decode(i);
+      total += wk;
+    }
+    return total > 0.0f ? sum / total : glm::vec3(-1.0f);
+  }
   if (o.placement.kind == PlacementKind::texel_grid) {
     const glm::vec2 t = hit.uv[o.placement.uv_set] * glm::vec2(o.placement.width, o.placement.height);
     const int x = std::clamp(static_cast<int>(std::floor(t.x)), 0, static_cast<int>(o.placement.width) - 1);
@@ -148,7 +168,7 @@ struct Comparison {
 
 // `lod`: the level every object drew at; the reference decodes the same prefix of coefficients.
 Comparison compare_view(const CookedScene& cs, const cook::RgbImage& image, const cook::PinholeCamera& cam,
-                        bool ignore_tangents, int lod = 0) {
+                        bool ignore_tangents, int lod = 0, bool bilinear = false) {
   auto asset = load_asset(cs.slf);
   EXPECT_TRUE(asset) << (asset ? "" : asset.error().message());
   for (SlfObject& o : asset.value().objects)
@@ -167,7 +187,7 @@ Comparison compare_view(const CookedScene& cs, const cook::RgbImage& image, cons
       if (!hit) continue;
       const PrimitiveBinding& b = cs.bindings[hit->mesh][hit->primitive];
       if (b.object < 0) continue;
-      const glm::vec3 ref = reference_radiance(asset.value().objects[b.object], *hit, cam.position, cs, ignore_tangents);
+      const glm::vec3 ref = reference_radiance(asset.value().objects[b.object], *hit, cam.position, cs, ignore_tangents, bilinear);
       if (ref.x < 0.0f) continue;
       const glm::vec3 got = image.at(x, y);
       const double err = glm::length(got - ref);
@@ -197,6 +217,13 @@ cook::RgbImage render(const CookedScene& cs, const cook::PinholeCamera& cam, con
   return target.value().read();
 }
 
+// The reference above decodes the nearest texel: the renders it checks do too.
+DrawOptions nearest() {
+  DrawOptions o;
+  o.texel_mode = SLF_TEXEL_NEAREST;
+  return o;
+}
+
 cook::PinholeCamera test_camera() {
   cook::PinholeCamera c;
   c.position = {0.9f, 0.9f, 1.6f};
@@ -214,11 +241,19 @@ TEST_P(SceneRenderEveryMethod, RenderedViewMatchesTheCpuReferenceAlongTheSameRay
   auto cs = load_cooked_scene(cook(GetParam()));
   ASSERT_TRUE(cs) << cs.error();
   const cook::PinholeCamera cam = test_camera();
-  const cook::RgbImage image = render(cs.value(), cam, {});
+  const cook::RgbImage image = render(cs.value(), cam, nearest());
   const Comparison c = compare_view(cs.value(), image, cam, false);
   ASSERT_GT(c.pixels, 2000);
   EXPECT_LT(c.mismatches, c.pixels / 50) << c.mismatches << " of " << c.pixels << " pixels differ";
   EXPECT_LT(c.mean_error, 1e-3 * c.max_value) << "mean |GPU - CPU| " << c.mean_error;
+
+  // Bilinear texels (the default): four decodes per fragment, blended as the reference blends.
+  DrawOptions bilinear = nearest();
+  bilinear.texel_mode = SLF_TEXEL_BILINEAR;
+  const Comparison b = compare_view(cs.value(), render(cs.value(), cam, bilinear), cam, false, 0, true);
+  ASSERT_GT(b.pixels, 2000);
+  EXPECT_LT(b.mismatches, b.pixels / 50) << b.mismatches << " of " << b.pixels << " pixels differ (bilinear)";
+  EXPECT_LT(b.mean_error, 1e-3 * b.max_value) << "mean |GPU - CPU| (bilinear) " << b.mean_error;
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryMethod, SceneRenderEveryMethod, ::testing::Values(Method::ceob, Method::cpca, Method::sh, Method::ksvd),
@@ -233,8 +268,8 @@ TEST_F(SceneRenderTest, OnlyTheBakesTangentFramesMatchTheReference) {
   ASSERT_TRUE(cs) << cs.error();
   EXPECT_EQ(cs.value().scene.stats.generated_tangents, 0u); // the floor's come from the cooked glTF
   const cook::PinholeCamera cam = test_camera();
-  const Comparison stored = compare_view(cs.value(), render(cs.value(), cam, {}), cam, false);
-  DrawOptions other;
+  const Comparison stored = compare_view(cs.value(), render(cs.value(), cam, nearest()), cam, false);
+  DrawOptions other = nearest();
   other.ignore_tangents = true;
   const Comparison derived = compare_view(cs.value(), render(cs.value(), cam, other), cam, false);
   EXPECT_LT(stored.mean_error, 1e-3 * stored.max_value);
@@ -250,7 +285,7 @@ TEST_F(SceneRenderTest, LodLevelsDrawTheirPrefixAndFollowTheScreenSize) {
   auto cs = load_cooked_scene(cook(Method::ceob));
   ASSERT_TRUE(cs) << cs.error();
   const cook::PinholeCamera cam = test_camera();
-  DrawOptions fixed;
+  DrawOptions fixed = nearest();
   fixed.lod_level = 1;
   std::vector<int> lods;
   const cook::RgbImage coarse = render(cs.value(), cam, fixed, 96, 72, &lods);
@@ -261,7 +296,7 @@ TEST_F(SceneRenderTest, LodLevelsDrawTheirPrefixAndFollowTheScreenSize) {
   EXPECT_GT(vs0.mean_error, 10.0 * at1.mean_error) << "level 1 must drop coefficients";
 
   // Near: the 8-texel floor covers far more than 8 pixels: level 0 for both objects.
-  render(cs.value(), cam, {}, 96, 72, &lods);
+  render(cs.value(), cam, nearest(), 96, 72, &lods);
   EXPECT_EQ(lods, (std::vector<int>{0, 0}));
   // Far (the floor's 2.8 m diagonal on about 3 pixels of 72): coarser levels, and a bias adds one
   // (up to the coarsest).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -92,6 +93,29 @@ gl::GlResult<SceneRenderer> SceneRenderer::create(const CookedScene& scene) {
   r.scene_ = &scene;
   r.lo_ = glm::vec3(INFINITY);
   r.hi_ = glm::vec3(-INFINITY);
+  // One de-indexed triangle list into its buffers and vertex array (attribute locations of
+  // shaders/slf_material.vert; location 5, the vertex HRDFs, comes from its own buffer).
+  const auto upload = [](Mesh& m, const std::vector<Vertex>& vertices) {
+    m.vertices = static_cast<GLsizei>(vertices.size());
+    glCreateBuffers(1, &m.vbo);
+    glNamedBufferStorage(m.vbo, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)), vertices.data(), 0);
+    const std::vector<glm::ivec3> none(vertices.size(), glm::ivec3(-1));
+    glCreateBuffers(1, &m.hrdf_vbo);
+    glNamedBufferStorage(m.hrdf_vbo, static_cast<GLsizeiptr>(none.size() * sizeof(glm::ivec3)), none.data(),
+                         GL_DYNAMIC_STORAGE_BIT);
+    glCreateVertexArrays(1, &m.vao);
+    glVertexArrayVertexBuffer(m.vao, 0, m.vbo, 0, sizeof(Vertex));
+    attribute(m.vao, 0, 3, offsetof(Vertex, position));
+    attribute(m.vao, 1, 3, offsetof(Vertex, normal));
+    attribute(m.vao, 2, 4, offsetof(Vertex, tangent));
+    attribute(m.vao, 3, 2, offsetof(Vertex, uv0));
+    attribute(m.vao, 4, 2, offsetof(Vertex, uv1));
+    attribute(m.vao, 6, 3, offsetof(Vertex, bary));
+    glVertexArrayVertexBuffer(m.vao, 1, m.hrdf_vbo, 0, sizeof(glm::ivec3));
+    glEnableVertexArrayAttrib(m.vao, 5);
+    glVertexArrayAttribIFormat(m.vao, 5, 3, GL_INT, 0);
+    glVertexArrayAttribBinding(m.vao, 5, 1);
+  };
   for (std::size_t mi = 0; mi < scene.scene.meshes.size(); ++mi) {
     const auto& prims = scene.scene.meshes[mi].primitives;
     for (std::size_t pi = 0; pi < prims.size(); ++pi) {
@@ -128,27 +152,32 @@ gl::GlResult<SceneRenderer> SceneRenderer::create(const CookedScene& scene) {
           r.object_bounds_[o].hi = glm::max(r.object_bounds_[o].hi, q);
         }
       }
-      m.vertices = static_cast<GLsizei>(vertices.size());
-      glCreateBuffers(1, &m.vbo);
-      glNamedBufferStorage(m.vbo, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)), vertices.data(), 0);
-      const std::vector<glm::ivec3> none(vertices.size(), glm::ivec3(-1));
-      glCreateBuffers(1, &m.hrdf_vbo);
-      glNamedBufferStorage(m.hrdf_vbo, static_cast<GLsizeiptr>(none.size() * sizeof(glm::ivec3)), none.data(),
-                           GL_DYNAMIC_STORAGE_BIT);
-      glCreateVertexArrays(1, &m.vao);
-      glVertexArrayVertexBuffer(m.vao, 0, m.vbo, 0, sizeof(Vertex));
-      attribute(m.vao, 0, 3, offsetof(Vertex, position));
-      attribute(m.vao, 1, 3, offsetof(Vertex, normal));
-      attribute(m.vao, 2, 4, offsetof(Vertex, tangent));
-      attribute(m.vao, 3, 2, offsetof(Vertex, uv0));
-      attribute(m.vao, 4, 2, offsetof(Vertex, uv1));
-      attribute(m.vao, 6, 3, offsetof(Vertex, bary));
-      glVertexArrayVertexBuffer(m.vao, 1, m.hrdf_vbo, 0, sizeof(glm::ivec3));
-      glEnableVertexArrayAttrib(m.vao, 5);
-      glVertexArrayAttribIFormat(m.vao, 5, 3, GL_INT, 0);
-      glVertexArrayAttribBinding(m.vao, 5, 1);
+      upload(m, vertices);
       r.meshes_.push_back(m);
     }
+  }
+  // Spherical lights (point lights with a radius) are surfaces a camera sees, as slf-render's
+  // path tracer sees them: uniform radiance color * intensity / (pi r^2) (trace/lights.h).
+  for (const cook::PunctualLight& light : scene.scene.lights) {
+    if (light.type != cook::LightType::point || !(light.radius > 0.0f)) continue;
+    constexpr int kRings = 12, kSegments = 24;
+    const auto at = [&](int ring, int seg) {
+      const float theta = std::numbers::pi_v<float> * static_cast<float>(ring) / kRings;
+      const float phi = 2.0f * std::numbers::pi_v<float> * static_cast<float>(seg) / kSegments;
+      Vertex v{};
+      v.normal = glm::vec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+      v.position = light.position + light.radius * v.normal;
+      return v;
+    };
+    std::vector<Vertex> vertices;
+    for (int ring = 0; ring < kRings; ++ring)
+      for (int seg = 0; seg < kSegments; ++seg)
+        for (const auto& [dr, ds] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}) vertices.push_back(at(ring + dr, seg + ds));
+    Mesh m;
+    m.base_color = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    m.emission = light.color * light.intensity / (std::numbers::pi_v<float> * light.radius * light.radius);
+    upload(m, vertices);
+    r.meshes_.push_back(m);
   }
   return r;
 }

@@ -26,7 +26,11 @@ struct DrawOptions {
   // draws no finer than its resident layers allow (GpuObject::resident_lod).
   std::optional<int> lod_level;
   float lod_bias = 0.0f;
-  int texel_mode = SLF_TEXEL_NEAREST;     // or SLF_TEXEL_BILINEAR
+  // Texel placement: the four nearest texels' HRDFs, bilinearly (four decodes), or the
+  // nearest's. Bilinear by default: on the content scene it gains 1.2 dB of image PSNR and
+  // removes the texel blocks, and bilinear one LOD level coarser beats nearest at full detail
+  // for about the same time (docs/runtime.md, "Measured").
+  int texel_mode = SLF_TEXEL_BILINEAR;
   int debug_view = SLF_VIEW_RADIANCE;     // SLF_VIEW_*
   bool slf = true;                        // false: every object with its glTF material
   // Frames from the normal alone, ignoring the stored tangents (to show what a renderer that
@@ -56,7 +60,8 @@ private:
 class SceneRenderer {
 public:
   // Uploads the scene's meshes (de-indexed: each triangle's vertices carry its three vertex
-  // HRDFs for vertex placement, filled in once the object is on the GPU). `scene` must outlive
+  // HRDFs for vertex placement, filled in once the object is on the GPU) and a sphere for each
+  // spherical light, drawn with its radiance as the path tracer sees it. `scene` must outlive
   // the renderer.
   static gl::GlResult<SceneRenderer> create(const CookedScene& scene);
   SceneRenderer(SceneRenderer&&) noexcept;
