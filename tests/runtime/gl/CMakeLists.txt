@@ -6,12 +6,14 @@ add_executable(slf_runtime_gl_tests
   shader_compile_test.cpp
   gpu_decode_test.cpp
   scene_render_test.cpp
+  image_psnr_test.cpp
 )
 target_include_directories(slf_runtime_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(slf_runtime_gl_tests PRIVATE slf::runtime_gl slf::view slf::cooker nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(slf_runtime_gl_tests PRIVATE SLF_GLSLANG="${SLF_GLSLANG_VALIDATOR}"
-  SLF_GLTF_SAMPLES="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples")
+  SLF_GLTF_SAMPLES="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples"
+  SLF_IMAGE_PSNR_TABLE="${PROJECT_SOURCE_DIR}/tests/data/image_psnr_table.csv")
 slf_target_defaults(slf_runtime_gl_tests)
 target_compile_options(slf_runtime_gl_tests PRIVATE -Wno-conversion -Wno-shadow)
 gtest_discover_tests(slf_runtime_gl_tests TEST_PREFIX "runtime.gl." PROPERTIES LABELS "unit;gl" DISCOVERY_TIMEOUT 60)

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "cooker/import/gltf_test_util.h"
+#include "cooked_test_scene.h"
 #include "gl_test_util.h"
 #include "slf/cook/cook/cook.h"
 #include "slf/cook/trace/embree_scene.h"
@@ -26,64 +27,7 @@ namespace slf::view {
 namespace {
 
 namespace fs = std::filesystem;
-using cook::testing::GltfBuilder;
-using cook::testing::kUShort;
-using nlohmann::json;
-
-// A glossy floor (texel placement through TEXCOORD_0, no TANGENT: the importer generates them
-// and the cooked glTF carries them) and a box without UVs (vertex placement, normal-only frames) under a point light.
-fs::path write_scene(const fs::path& dir) {
-  GltfBuilder b;
-  const int fp = b.floats({-1, 0, -1, 1, 0, -1, 1, 0, 1, -1, 0, 1}, "VEC3", 3);
-  const int fn = b.floats({0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0}, "VEC3", 3);
-  const int fu = b.floats({0, 0, 1, 0, 1, 1, 0, 1}, "VEC2", 2);
-  const int fi = b.accessor(b.view(std::vector<std::uint16_t>{0, 2, 1, 0, 3, 2}), kUShort, 6, "SCALAR");
-  b.mesh_node({{"attributes", {{"POSITION", fp}, {"NORMAL", fn}, {"TEXCOORD_0", fu}}}, {"indices", fi}, {"material", 0}},
-              {{"name", "Floor"}});
-  std::vector<float> box;
-  for (int i = 0; i < 8; ++i) {
-    box.push_back((i & 1) ? 0.3f : -0.3f);
-    box.push_back((i & 2) ? 0.5f : 0.0f);
-    box.push_back((i & 4) ? 0.3f : -0.3f);
-  }
-  const std::vector<std::uint16_t> faces{0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1,
-                                         2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
-  const int bp = b.floats(box, "VEC3", 3);
-  const int bi = b.accessor(b.view(faces), kUShort, faces.size(), "SCALAR");
-  b.mesh_node({{"attributes", {{"POSITION", bp}}}, {"indices", bi}, {"material", 1}}, {{"name", "Box"}});
-  b.doc["materials"] = json::array(
-      {json{{"name", "Glossy"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.6, 0.5, 0.4, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.3}}}},
-       json{{"name", "Gold"}, {"extras", {{"slf_conductor", "gold"}}}, {"pbrMetallicRoughness", {{"metallicFactor", 1.0}, {"roughnessFactor", 0.4}}}}});
-  b.doc["extensionsUsed"] = json::array({"KHR_lights_punctual"});
-  b.doc["extensions"] = {{"KHR_lights_punctual", {{"lights", json::array({json{{"type", "point"}, {"intensity", 6.0}, {"extras", {{"radius", 0.1}}}}})}}}};
-  b.doc["nodes"].push_back({{"name", "Lamp"}, {"translation", {0.4, 1.3, 0.3}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
-  b.doc["scenes"][0]["nodes"].push_back(2);
-  return b.write(dir, "scene");
-}
-
-class SceneRenderTest : public cook::testing::TempDirTest {
-protected:
-  // Cooks the scene once per method into dir_/out.
-  fs::path cook(Method method) {
-    const fs::path scene = write_scene(dir_ / "in");
-    cook::CookSettings s;
-    s.scene = scene;
-    s.output_dir = dir_ / "out";
-    s.methods = {method};
-    s.clusters = 2;
-    s.exemplars = 4;
-    s.sparsity = std::array<std::uint32_t, 3>{4, 2, 2};
-    s.placement.resolution = 8;
-    s.bake.m1 = 8;
-    s.bake.m2 = 4;
-    s.bake.cell_strata = 1;
-    s.bake.incident_samples = 8;
-    s.bake.max_bounces = 2;
-    s.threads = 2;
-    cook::cook_scene(s);
-    return dir_ / "out" / "scene.gltf";
-  }
-};
+using testing::SceneRenderTest;
 
 // The radiance the shader must draw at `hit` seen from `eye`, by the C++ reference decoders:
 // the nearest texel's (texel grid) or the barycentric blend of the three vertex HRDFs (vertex
