@@ -22,6 +22,7 @@ add_library(slf_runtime_gl
   src/headless_context.cpp
   src/gpu_object.cpp
   src/streamer.cpp
+  src/upload_ring.cpp
   src/material.cpp
   ${SLF_SHADER_CPP}
 )

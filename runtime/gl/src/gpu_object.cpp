@@ -251,12 +251,13 @@ GlResult<GpuObject> GpuObject::create(const PreparedObject& object, bool all_lay
   return out;
 }
 
-std::uint64_t GpuObject::upload_layer(const PreparedObject& object, int plane, std::uint32_t layer) {
+std::uint64_t GpuObject::upload_layer(const PreparedObject& object, int plane, std::uint32_t layer, UploadRing* ring) {
   Plane& g = planes_[plane];
   if (layer != g.resident || layer >= g.layers) return 0; // in order, once
   const std::vector<std::uint32_t>& words = object.planes[plane].ranks[layer];
-  glNamedBufferSubData(g.coefficients, static_cast<GLintptr>(4ull * layer * g.n), static_cast<GLsizeiptr>(4ull * g.n),
-                       words.data());
+  const std::uint64_t offset = 4ull * layer * g.n;
+  if (ring == nullptr || !ring->upload(g.coefficients, offset, std::as_bytes(std::span(words))))
+    glNamedBufferSubData(g.coefficients, static_cast<GLintptr>(offset), static_cast<GLsizeiptr>(4ull * g.n), words.data());
   ++g.resident;
   return 4ull * g.n;
 }
@@ -319,6 +320,7 @@ GpuMemory GpuObject::memory() const {
   for (const Plane& p : planes_) {
     m.resident += p.base_bytes + p.layer_bytes * p.resident;
     m.total += p.base_bytes + p.layer_bytes * p.layers;
+    m.coefficients += p.layer_bytes * p.layers;
   }
   return m;
 }

@@ -1,5 +1,7 @@
 #include "slf/gl/streamer.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "slf/format/slf_reader.h"
@@ -49,7 +51,7 @@ void AssetStreamer::load() {
   ready_cv_.notify_all();
 }
 
-std::uint64_t AssetStreamer::upload(std::uint64_t budget) {
+std::uint64_t AssetStreamer::upload(std::uint64_t budget, UploadRing* ring) {
   std::deque<Ready> ready;
   {
     const std::lock_guard lock(mutex_);
@@ -92,24 +94,36 @@ std::uint64_t AssetStreamer::upload(std::uint64_t budget) {
       }
     }
     if (best == nullptr) break;
-    spent += best->gpu->upload_layer(*best->prepared, best_plane, best_rank);
+    spent += best->gpu->upload_layer(*best->prepared, best_plane, best_rank, ring);
     if (best->gpu->fully_resident()) best->prepared.reset();
   }
   return spent;
 }
 
-std::uint64_t AssetStreamer::update() { return upload(options_.frame_budget); }
+std::uint64_t AssetStreamer::update() {
+  if (!ring_ && ring_error_.empty()) {
+    // A segment holds a frame's budget, and at least one typical layer: the first layer of a
+    // frame goes out even when it alone exceeds the budget.
+    auto ring = UploadRing::create(std::max<std::uint64_t>(options_.frame_budget, 1u << 20));
+    if (ring) ring_ = std::move(ring).value();
+    else ring_error_ = ring.error();
+  }
+  if (ring_) ring_->begin_frame();
+  const std::uint64_t spent = upload(options_.frame_budget, ring_ ? &*ring_ : nullptr);
+  if (ring_) ring_->end_frame();
+  return spent;
+}
 
 void AssetStreamer::finish() {
   for (;;) {
-    upload(UINT64_MAX);
+    upload(UINT64_MAX, nullptr); // all at once: directly
     {
       std::unique_lock lock(mutex_);
       if (thread_done_ && ready_.empty()) break;
       ready_cv_.wait(lock, [&] { return !ready_.empty() || thread_done_; });
     }
   }
-  upload(UINT64_MAX);
+  upload(UINT64_MAX, nullptr);
 }
 
 const GpuObject* AssetStreamer::object(std::uint32_t index) const {
@@ -119,6 +133,8 @@ const GpuObject* AssetStreamer::object(std::uint32_t index) const {
 StreamStats AssetStreamer::stats() const {
   StreamStats out;
   out.loading_done = loading_done_;
+  out.staged = ring_ ? ring_->staged_bytes() : 0;
+  out.staging_error = ring_error_;
   out.complete = loading_done_;
   for (const Slot& s : slots_) {
     ObjectStreamStats o;

@@ -304,6 +304,38 @@ TEST_F(SceneRenderTest, StreamingGoesCoarseFirstAndEndsComplete) {
   }
 }
 
+// Budgeted streaming copies through the persistently mapped staging ring, and what it uploads
+// is exactly what a direct upload gives: the frame drawn after streaming completes equals the
+// frame drawn from an asset uploaded all at once, bit for bit.
+TEST_F(SceneRenderTest, StagedUploadsDrawWhatDirectUploadsDraw) {
+  SLF_REQUIRE_GL();
+  auto cs = load_cooked_scene(cook(Method::ceob));
+  ASSERT_TRUE(cs) << cs.error();
+  auto renderer = SceneRenderer::create(cs.value());
+  ASSERT_TRUE(renderer);
+  auto target = RenderTarget::create(64, 48);
+  ASSERT_TRUE(target);
+  gl::MaterialLibrary materials;
+  gl::AssetStreamer direct(cs.value().slf);
+  direct.finish();
+  ASSERT_TRUE(renderer.value().draw(target.value(), test_camera(), direct, materials, nearest()));
+  const cook::RgbImage expected = target.value().read();
+
+  gl::AssetStreamer staged(cs.value().slf, {.frame_budget = 4096});
+  for (int frame = 0; frame < 5000 && !staged.stats().complete; ++frame) {
+    if (!staged.stats().loading_done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    staged.update();
+  }
+  const gl::StreamStats stats = staged.stats();
+  ASSERT_TRUE(stats.complete);
+  EXPECT_TRUE(stats.staging_error.empty()) << stats.staging_error;
+  std::uint64_t layer_bytes = 0; // every coefficient layer went through the ring
+  for (std::uint32_t i = 0; i < staged.object_count(); ++i) layer_bytes += staged.object(i)->memory().coefficients;
+  EXPECT_EQ(stats.staged, layer_bytes);
+  ASSERT_TRUE(renderer.value().draw(target.value(), test_camera(), staged, materials, nearest()));
+  EXPECT_EQ(target.value().read().pixels, expected.pixels);
+}
+
 // A corrupt or missing asset: the streamer says why, no object is on the GPU, and the scene
 // still draws (every object with its glTF material).
 TEST_F(SceneRenderTest, ACorruptAssetFallsBackWithoutACrash) {

@@ -19,6 +19,7 @@
 
 #include "slf/format/slf_asset.h"
 #include "slf/gl/gl_result.h"
+#include "slf/gl/upload_ring.h"
 
 namespace slf::gl {
 
@@ -51,8 +52,9 @@ struct PreparedObject {
 GlResult<PreparedObject> prepare_object(const SlfObject& object);
 
 struct GpuMemory {
-  std::uint64_t resident = 0; // bytes on the GPU now
-  std::uint64_t total = 0;    // bytes once every layer is resident
+  std::uint64_t resident = 0;     // bytes on the GPU now
+  std::uint64_t total = 0;        // bytes once every layer is resident
+  std::uint64_t coefficients = 0; // of total, the coefficient rank layers (what streams)
 };
 
 class GpuObject {
@@ -67,9 +69,9 @@ public:
   GpuObject& operator=(const GpuObject&) = delete;
   ~GpuObject();
 
-  // Uploads rank layer `layer` of plane `plane` (layers must arrive in order per plane);
-  // returns the bytes uploaded.
-  std::uint64_t upload_layer(const PreparedObject& object, int plane, std::uint32_t layer);
+  // Uploads rank layer `layer` of plane `plane` (layers must arrive in order per plane),
+  // through `ring` when it has room this frame, else directly; returns the bytes uploaded.
+  std::uint64_t upload_layer(const PreparedObject& object, int plane, std::uint32_t layer, UploadRing* ring = nullptr);
   std::uint32_t resident_layers(int plane) const { return planes_[plane].resident; }
   std::uint32_t layers(int plane) const { return planes_[plane].layers; }
   bool fully_resident() const;

@@ -2,7 +2,8 @@
 // thread reads the memory-mapped .slf, validates and decodes each object and converts it to
 // the GPU layout (prepare_object); the GL thread, once per frame, creates the objects that are
 // ready and uploads coefficient rank layers coarse first (layer 0 of every plane of every
-// object, then layer 1, ...) under a byte budget per frame. An object draws as soon as its
+// object, then layer 1, ...) under a byte budget per frame, through a persistently mapped
+// staging ring (upload_ring.h). An object draws as soon as its
 // base (info, dictionaries, lookup) and first layers are resident, and refines as layers
 // arrive. An object that fails to load keeps its error and stays absent (its glTF material
 // draws instead); the rest stream on.
@@ -43,6 +44,8 @@ struct ObjectStreamStats {
 struct StreamStats {
   std::vector<ObjectStreamStats> objects;
   std::uint64_t resident = 0, wanted = 0, in_flight = 0;
+  std::uint64_t staged = 0;  // coefficient bytes that went through the staging ring so far
+  std::string staging_error; // why there is no staging ring (uploads then go directly)
   bool loading_done = false; // every object prepared (or failed)
   bool complete = false;     // and every layer resident
 };
@@ -78,10 +81,12 @@ private:
     std::string name, error;
   };
   void load(); // the loading thread
-  std::uint64_t upload(std::uint64_t budget);
+  std::uint64_t upload(std::uint64_t budget, UploadRing* ring);
 
   std::filesystem::path path_;
   StreamOptions options_;
+  std::optional<UploadRing> ring_; // made at the first budgeted update (the context is current)
+  std::string ring_error_;         // why there is none: uploads then go directly
   std::vector<Slot> slots_;
   std::optional<std::string> asset_error_;
   bool loading_done_ = false;
