@@ -5,7 +5,8 @@
 //     frame, each frame an update, a draw and a glFinish (shaders are built before the clock
 //     starts, as an engine builds them at load);
 //   - frame time per LOD level (so decode cost against the coefficient count t) and texel mode
-//     (nearest, bilinear), the median of --frames GPU timer queries of the draw;
+//     (nearest, bilinear): the median of --frames draws, wall clock with glFinish, and their
+//     GPU timer queries (which llvmpipe under-reports);
 //   - with --reference (slf-render's .pfm of the same camera), the image-space PSNR of every
 //     such frame, and of frames decoded in normal-only tangent frames (what ignoring the cooked
 //     TANGENT costs);
@@ -92,7 +93,7 @@ struct Row {
   int lod = 0;
   std::string texel;
   double coefficients = 0; // Y/Cb/Cr per HRDF at this level, summed (the largest counts)
-  double gpu_ms = 0, psnr = NAN, psnr_normal_frames = NAN, fetch_bytes = 0;
+  double frame_ms = 0, timer_ms = 0, psnr = NAN, psnr_normal_frames = NAN, fetch_bytes = 0;
   std::uint64_t asset_bytes = 0, gpu_bytes = 0;
   double first_frame_ms = 0, resident_ms = 0;
   int resident_frames = 0;
@@ -107,41 +108,51 @@ struct Options {
   bool all_methods = true;
 };
 
-bool parse_vec3(const std::string& text, glm::vec3& out) {
-  char tail = 0;
-  return std::sscanf(text.c_str(), "%f,%f,%f%c", &out.x, &out.y, &out.z, &tail) == 3;
-}
-
 cook::PinholeCamera bench_camera(const Options& o, const view::CookedScene& s, const view::SceneRenderer& r) {
+  std::optional<cook::PinholeCamera> view;
   if (!o.look_from.empty()) {
-    cook::PinholeCamera c;
-    parse_vec3(o.look_from, c.position);
-    parse_vec3(o.look_at, c.look_at);
-    c.vertical_fov = o.fov * std::numbers::pi_v<float> / 180.0f;
-    return c;
+    const auto from = cook::parse_point(o.look_from), at = cook::parse_point(o.look_at);
+    if (!from || !at) throw std::invalid_argument("--look-from and --look-at take x,y,z");
+    view.emplace();
+    view->position = *from;
+    view->look_at = *at;
+    view->vertical_fov = o.fov * std::numbers::pi_v<float> / 180.0f;
   }
-  if (o.camera >= 0) return cook::camera_from_scene(s.scene, o.camera);
-  if (!s.scene.cameras.empty() && !s.scene.cameras.front().orthographic) return cook::camera_from_scene(s.scene, 0);
-  return cook::framing_camera(r.bounds_lo(), r.bounds_hi());
+  return cook::choose_camera(s.scene, view, o.camera >= 0 ? std::optional<int>(o.camera) : std::nullopt, r.bounds_lo(),
+                             r.bounds_hi());
 }
 
-// Median GPU time of `frames` draws, in ms.
-double time_draws(view::SceneRenderer& renderer, const view::RenderTarget& target, const cook::PinholeCamera& camera,
-                  const gl::AssetStreamer& stream, gl::MaterialLibrary& materials, const view::DrawOptions& draw, int frames) {
+// The median of `frames` draws: the GPU timer query of the draw, and the wall time of the draw
+// and a glFinish. On a GPU the two agree up to the CPU's submission time; llvmpipe's timer sees
+// only a few percent of its rasterisation (it runs on worker threads after the query ends), so
+// there the wall time is the frame's cost.
+struct DrawTime {
+  double timer_ms = 0, wall_ms = 0;
+};
+
+DrawTime time_draws(view::SceneRenderer& renderer, const view::RenderTarget& target, const cook::PinholeCamera& camera,
+                    const gl::AssetStreamer& stream, gl::MaterialLibrary& materials, const view::DrawOptions& draw, int frames) {
   GLuint query = 0;
   glGenQueries(1, &query);
-  std::vector<double> times;
+  std::vector<double> timer, wall;
   for (int f = 0; f < frames + 1; ++f) { // the first frame warms caches and is not counted
+    glFinish();
+    const Clock::time_point start = Clock::now();
     glBeginQuery(GL_TIME_ELAPSED, query);
     if (auto drawn = renderer.draw(target, camera, stream, materials, draw); !drawn) throw std::runtime_error(drawn.error());
     glEndQuery(GL_TIME_ELAPSED);
+    glFinish();
+    const double ms = ms_since(start);
     GLuint64 ns = 0;
     glGetQueryObjectui64v(query, GL_QUERY_RESULT, &ns);
-    if (f > 0) times.push_back(static_cast<double>(ns) * 1e-6);
+    if (f == 0) continue;
+    timer.push_back(static_cast<double>(ns) * 1e-6);
+    wall.push_back(ms);
   }
   glDeleteQueries(1, &query);
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  std::sort(timer.begin(), timer.end());
+  std::sort(wall.begin(), wall.end());
+  return {timer[timer.size() / 2], wall[wall.size() / 2]};
 }
 
 std::vector<Row> bench_method(const Options& o, const fs::path& gltf, Method method, const cook::RgbImage* reference) {
@@ -245,7 +256,9 @@ std::vector<Row> bench_method(const Options& o, const fs::path& gltf, Method met
       r.lod = lod;
       r.texel = texel == SLF_TEXEL_BILINEAR ? "bilinear" : "nearest";
       for (int p = 0; p < 3; ++p) r.coefficients += lod_coefficients(budget[p], lod);
-      r.gpu_ms = time_draws(renderer.value(), target.value(), camera, stream, materials, draw, o.frames);
+      const DrawTime t = time_draws(renderer.value(), target.value(), camera, stream, materials, draw, o.frames);
+      r.frame_ms = t.wall_ms;
+      r.timer_ms = t.timer_ms;
       if (reference) {
         r.psnr = cook::image_psnr(pixel_integral(draw), *reference);
         if (lod == 0) {
@@ -321,8 +334,9 @@ int main(int argc, char** argv) {
         rows.insert(rows.end(), r.begin(), r.end());
       }
     }
-    fmt::print("device: {}\nframe {}x{}; GPU ms: the median of {} timer-queried draws; image PSNR against {} with {}x{} "
-               "samples per pixel; ratios to CPCA's row of the same scene, level and texel mode\n\n",
+    fmt::print("device: {}\nframe {}x{}; frame ms: the median of {} draws, each followed by glFinish (wall clock), and the "
+               "GPU timer query of the same draws; image PSNR against {} with {}x{} samples per pixel; ratios to CPCA's row "
+               "of the same scene, level and texel mode\n\n",
                context.value().description(), o.width, o.height, o.frames, o.reference.empty() ? "-" : o.reference,
                o.supersample, o.supersample);
     const auto num = [](double v, int digits) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : std::string("–"); };
@@ -334,23 +348,25 @@ int main(int argc, char** argv) {
         fmt::print("| {} | {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} ({}) |\n", r.scene, method_name(r.method),
                    static_cast<double>(r.asset_bytes) / 1024.0, static_cast<double>(r.gpu_bytes) / 1024.0, r.load_ms, r.prepare_ms,
                    r.first_frame_ms, r.resident_ms, r.resident_frames);
-    fmt::print("\nDecoding\n\n| scene | method | LOD | texel | coefficients Y+Cb+Cr | GPU ms | ÷ CPCA | image PSNR dB | "
-               "normal-only frames dB | fetched B/fragment |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    fmt::print("\nDecoding\n\n| scene | method | LOD | texel | coefficients Y+Cb+Cr | frame ms | ÷ CPCA | GPU timer ms | "
+               "image PSNR dB | normal-only frames dB | fetched B/fragment |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::ofstream csv;
     if (!o.csv.empty()) {
       csv.open(o.csv);
-      csv << "scene,method,lod,texel,coefficients,gpu_ms,ratio_to_cpca,psnr_db,psnr_normal_frames_db,fetch_bytes,asset_bytes,"
+      csv << "scene,method,lod,texel,coefficients,frame_ms,ratio_to_cpca,timer_ms,psnr_db,psnr_normal_frames_db,fetch_bytes,asset_bytes,"
              "gpu_bytes,load_ms,prepare_ms,first_frame_ms,resident_ms,resident_frames\n";
     }
     for (const Row& r : rows) {
       double ratio = NAN;
       for (const Row& c : rows)
-        if (c.method == Method::cpca && c.scene == r.scene && c.lod == r.lod && c.texel == r.texel) ratio = r.gpu_ms / c.gpu_ms;
-      fmt::print("| {} | {} | {} | {} | {:.0f} | {:.2f} | {} | {} | {} | {:.0f} |\n", r.scene, method_name(r.method), r.lod, r.texel,
-                 r.coefficients, r.gpu_ms, num(ratio, 2), num(r.psnr, 2), num(r.psnr_normal_frames, 2), r.fetch_bytes);
+        if (c.method == Method::cpca && c.scene == r.scene && c.lod == r.lod && c.texel == r.texel) ratio = r.frame_ms / c.frame_ms;
+      fmt::print("| {} | {} | {} | {} | {:.0f} | {:.1f} | {} | {:.2f} | {} | {} | {:.0f} |\n", r.scene, method_name(r.method), r.lod,
+                 r.texel, r.coefficients, r.frame_ms, num(ratio, 2), r.timer_ms, num(r.psnr, 2), num(r.psnr_normal_frames, 2),
+                 r.fetch_bytes);
       if (csv)
-        csv << fmt::format("{},{},{},{},{:.0f},{:.4f},{:.4f},{:.3f},{:.3f},{:.1f},{},{},{:.1f},{:.1f},{:.1f},{:.1f},{}\n", r.scene,
-                           method_name(r.method), r.lod, r.texel, r.coefficients, r.gpu_ms, ratio, r.psnr, r.psnr_normal_frames,
+        csv << fmt::format("{},{},{},{},{:.0f},{:.3f},{:.4f},{:.4f},{:.3f},{:.3f},{:.1f},{},{},{:.1f},{:.1f},{:.1f},{:.1f},{}\n",
+                           r.scene, method_name(r.method), r.lod, r.texel, r.coefficients, r.frame_ms, ratio, r.timer_ms, r.psnr,
+                           r.psnr_normal_frames,
                            r.fetch_bytes, r.asset_bytes, r.gpu_bytes, r.load_ms, r.prepare_ms, r.first_frame_ms, r.resident_ms,
                            r.resident_frames);
     }

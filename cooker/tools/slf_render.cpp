@@ -20,14 +20,6 @@ namespace {
 using slf::tools::ExitCode;
 constexpr const char* kTool = "slf-render";
 
-bool parse_vec3(const std::string& text, glm::vec3& out) {
-  float x, y, z;
-  char tail;
-  if (std::sscanf(text.c_str(), "%f,%f,%f%c", &x, &y, &z, &tail) != 3) return false;
-  out = {x, y, z};
-  return true;
-}
-
 } // namespace
 
 int main(int argc, char** argv) {
@@ -63,8 +55,11 @@ int main(int argc, char** argv) {
     if (!look_from.empty()) {
       if (camera >= 0) throw CLI::ValidationError("give either --camera or --look-from/--look-at, not both");
       PinholeCamera view;
-      if (!parse_vec3(look_from, view.position)) throw CLI::ValidationError("--look-from", "'" + look_from + "' is not x,y,z");
-      if (!parse_vec3(look_at, view.look_at)) throw CLI::ValidationError("--look-at", "'" + look_at + "' is not x,y,z");
+      const auto from = parse_point(look_from), at = parse_point(look_at);
+      if (!from) throw CLI::ValidationError("--look-from", "'" + look_from + "' is not x,y,z");
+      if (!at) throw CLI::ValidationError("--look-at", "'" + look_at + "' is not x,y,z");
+      view.position = *from;
+      view.look_at = *at;
       view.vertical_fov = fov * std::numbers::pi_v<float> / 180.0f;
       settings.view = view;
     }

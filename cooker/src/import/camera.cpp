@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -34,6 +36,23 @@ PinholeCamera framing_camera(glm::vec3 lo, glm::vec3 hi, float vertical_fov) {
   const float distance = radius / std::sin(0.5f * vertical_fov);
   p.look_at = centre;
   p.position = centre + distance * glm::normalize(glm::vec3(1.0f, 0.8f, 1.6f));
+  return p;
+}
+
+PinholeCamera choose_camera(const Scene& scene, const std::optional<PinholeCamera>& view, std::optional<int> camera,
+                            glm::vec3 bounds_lo, glm::vec3 bounds_hi) {
+  if (view) return *view;
+  if (camera) return camera_from_scene(scene, *camera);
+  if (!scene.cameras.empty() && !scene.cameras.front().orthographic) return camera_from_scene(scene, 0);
+  return framing_camera(bounds_lo, bounds_hi);
+}
+
+std::optional<glm::vec3> parse_point(std::string_view text) {
+  const std::string s(text);
+  glm::vec3 p;
+  char tail = 0;
+  if (std::sscanf(s.c_str(), "%f,%f,%f%c", &p.x, &p.y, &p.z, &tail) != 3) return std::nullopt;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return std::nullopt;
   return p;
 }
 

@@ -27,10 +27,7 @@ RenderedScene render_scene(const RenderSettings& s, const Progress& progress) {
     const Lights lights(geometry);
     const PathTracer tracer(geometry, lights);
     try {
-      if (s.view) out.view = *s.view;
-      else if (s.camera) out.view = camera_from_scene(scene, *s.camera);
-      else if (!scene.cameras.empty() && !scene.cameras.front().orthographic) out.view = camera_from_scene(scene, 0);
-      else out.view = framing_camera(geometry.bounds_lo(), geometry.bounds_hi());
+      out.view = choose_camera(scene, s.view, s.camera, geometry.bounds_lo(), geometry.bounds_hi());
     } catch (const std::invalid_argument& e) {
       throw CookError(CookErrorKind::invalid_arguments, file, "camera", e.what());
     }

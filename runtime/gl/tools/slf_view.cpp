@@ -1,7 +1,7 @@
 // slf-view: looks at a cooked scene in real time, the way an engine would draw it: the
 // geometry of the cooked glTF, the .slf its extension references streamed onto the GPU
 // (slf_runtime_gl), every surface decoded in the material shader. In a window (GLFW) with an
-// orbit camera, or headless (EGL, no display) to a screenshot: .pfm or .exr linear radiance
+// orbit and fly camera, or headless (EGL, no display) to a screenshot: .pfm or .exr linear radiance
 // with slf-render's camera conventions, so the two compare pixel by pixel; .png tone mapped.
 //
 // Exit codes (slf/tool/tool.h): 0 success, 1 invalid input (scene or asset), 2 invalid
@@ -31,14 +31,6 @@ using namespace slf;
 using tools::ExitCode;
 constexpr const char* kTool = "slf-view";
 
-bool parse_vec3(const std::string& text, glm::vec3& out) {
-  float x, y, z;
-  char tail;
-  if (std::sscanf(text.c_str(), "%f,%f,%f%c", &x, &y, &z, &tail) != 3) return false;
-  out = {x, y, z};
-  return true;
-}
-
 struct Options {
   std::string scene, screenshot, size = "1280x720", look_from, look_at, method, texel = "bilinear", view = "radiance";
   std::string lod_text = "auto", compare;
@@ -57,18 +49,17 @@ int debug_view_of(const std::string& v) {
 }
 
 // The view: --look-from/--look-at, else glTF camera N, else the scene's first perspective
-// camera, else a framing view of the bounds (slf-render's order).
+// camera, else a framing view of the bounds (slf-render's policy, import/camera.h).
 cook::PinholeCamera initial_camera(const Options& o, const view::CookedScene& s, const view::SceneRenderer& r) {
+  std::optional<cook::PinholeCamera> view;
   if (!o.look_from.empty()) {
-    cook::PinholeCamera c;
-    parse_vec3(o.look_from, c.position);
-    parse_vec3(o.look_at, c.look_at);
-    c.vertical_fov = o.fov * std::numbers::pi_v<float> / 180.0f;
-    return c;
+    view.emplace();
+    view->position = *cook::parse_point(o.look_from); // checked when the arguments were parsed
+    view->look_at = *cook::parse_point(o.look_at);
+    view->vertical_fov = o.fov * std::numbers::pi_v<float> / 180.0f;
   }
-  if (o.camera >= 0) return cook::camera_from_scene(s.scene, o.camera);
-  if (!s.scene.cameras.empty() && !s.scene.cameras.front().orthographic) return cook::camera_from_scene(s.scene, 0);
-  return cook::framing_camera(r.bounds_lo(), r.bounds_hi());
+  return cook::choose_camera(s.scene, view, o.camera >= 0 ? std::optional<int>(o.camera) : std::nullopt, r.bounds_lo(),
+                             r.bounds_hi());
 }
 
 // One method's view of the scene, N x N supersampled and box-filtered when o.supersample > 1
@@ -192,7 +183,7 @@ struct WindowState {
   double mouse_x = 0, mouse_y = 0;
   bool dragging = false;
   int method_index = 0, lod = -1, view = SLF_VIEW_RADIANCE, texel = SLF_TEXEL_BILINEAR, camera = -1;
-  bool reload = false;
+  bool reload = false, camera_pending = false;
 };
 
 int window(const Options& o, view::CookedScene& scene) {
@@ -211,7 +202,13 @@ int window(const Options& o, view::CookedScene& scene) {
   auto renderer = view::SceneRenderer::create(scene);
   if (!renderer) return tools::fail(kTool, ExitCode::invalid_input, renderer.error());
   WindowState st;
-  st.orbit = Orbit::from(initial_camera(o, scene, renderer.value()));
+  try {
+    st.orbit = Orbit::from(initial_camera(o, scene, renderer.value()));
+  } catch (const std::invalid_argument& e) {
+    glfwDestroyWindow(win);
+    glfwTerminate();
+    return tools::fail(kTool, ExitCode::invalid_arguments, fmt::format("--camera: {}", e.what()));
+  }
   st.lod = o.lod;
   for (std::size_t i = 0; i < scene.methods.size(); ++i)
     if (scene.methods[i] == scene.method) st.method_index = static_cast<int>(i);
@@ -223,7 +220,7 @@ int window(const Options& o, view::CookedScene& scene) {
     if (key == GLFW_KEY_L) s.lod = s.lod >= 5 ? -1 : s.lod + 1; // auto, 0 .. 5, auto
     if (key == GLFW_KEY_V) s.view = (s.view + 1) % 5;
     if (key == GLFW_KEY_B) s.texel = 1 - s.texel;
-    if (key == GLFW_KEY_C) ++s.camera;
+    if (key == GLFW_KEY_C) { ++s.camera; s.camera_pending = true; } // the next glTF camera
     if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, 1);
   });
   glfwSetMouseButtonCallback(win, [](GLFWwindow* w, int button, int action, int) {
@@ -248,9 +245,26 @@ int window(const Options& o, view::CookedScene& scene) {
   std::optional<view::RenderTarget> target;
   GLuint query = 0;
   glCreateQueries(GL_TIME_ELAPSED, 1, &query);
-  double gpu_ms = 0.0;
+  double gpu_ms = 0.0, frame_ms = 0.0;
+  auto last = std::chrono::steady_clock::now();
   while (!glfwWindowShouldClose(win)) {
     glfwPollEvents();
+    const auto now = std::chrono::steady_clock::now();
+    const float dt = std::min(std::chrono::duration<float>(now - last).count(), 0.1f);
+    frame_ms = 0.9 * frame_ms + 0.1 * (1e3 * static_cast<double>(dt));
+    last = now;
+    {
+      // Fly: W/S forward and back, A/D sideways, Q/E down and up; the orbit's centre moves with
+      // the camera, at the orbit distance per second (shift: 4x).
+      const cook::PinholeCamera c = st.orbit.camera();
+      const glm::vec3 forward = glm::normalize(c.look_at - c.position);
+      const glm::vec3 right = glm::normalize(glm::cross(forward, c.up));
+      const auto held = [&](int key) { return glfwGetKey(win, key) == GLFW_PRESS ? 1.0f : 0.0f; };
+      const glm::vec3 move = forward * (held(GLFW_KEY_W) - held(GLFW_KEY_S)) + right * (held(GLFW_KEY_D) - held(GLFW_KEY_A)) +
+                             c.up * (held(GLFW_KEY_E) - held(GLFW_KEY_Q));
+      const float speed = std::max(st.orbit.distance, 0.1f) * (held(GLFW_KEY_LEFT_SHIFT) > 0.0f ? 4.0f : 1.0f);
+      st.orbit.target += move * speed * dt;
+    }
     if (st.reload && !scene.methods.empty()) {
       scene.method = scene.methods[static_cast<std::size_t>(st.method_index) % scene.methods.size()];
       const std::filesystem::path next = scene.slf_of(scene.method);
@@ -258,11 +272,11 @@ int window(const Options& o, view::CookedScene& scene) {
       stream = std::make_unique<gl::AssetStreamer>(next);
       st.reload = false;
     }
-    if (st.camera >= 0 && !scene.scene.cameras.empty()) {
+    if (st.camera_pending && !scene.scene.cameras.empty()) {
       const int c = st.camera % static_cast<int>(scene.scene.cameras.size());
       if (!scene.scene.cameras[static_cast<std::size_t>(c)].orthographic) st.orbit = Orbit::from(cook::camera_from_scene(scene.scene, c));
-      st.camera = -1;
     }
+    st.camera_pending = false;
     int w = 0, h = 0;
     glfwGetFramebufferSize(win, &w, &h);
     if (w < 1 || h < 1) continue;
@@ -296,11 +310,11 @@ int window(const Options& o, view::CookedScene& scene) {
     glfwSwapBuffers(win);
     const gl::StreamStats stats = stream->stats();
     static const char* views[] = {"radiance", "cluster", "coefficients", "LOD", "residency"};
-    glfwSetWindowTitle(win, fmt::format("slf-view: {} | LOD {} | {} | {} | GPU {:.2f} ms | {:.0f}/{:.0f} KiB resident  "
-                                        "[M]ethod [L]OD [V]iew [B]ilinear [C]amera",
+    glfwSetWindowTitle(win, fmt::format("slf-view: {} | LOD {} | {} | {} | GPU {:.2f} ms, frame {:.1f} ms | {:.0f}/{:.0f} KiB "
+                                        "resident  [M]ethod [L]OD [V]iew [B]ilinear [C]amera, WASDQE fly, drag orbit",
                                         method_name(scene.method), st.lod < 0 ? std::string("auto") : std::to_string(st.lod),
                                         views[st.view],
-                                        st.texel == SLF_TEXEL_BILINEAR ? "bilinear" : "nearest", gpu_ms,
+                                        st.texel == SLF_TEXEL_BILINEAR ? "bilinear" : "nearest", gpu_ms, frame_ms,
                                         static_cast<double>(stats.resident) / 1024.0, static_cast<double>(stats.wanted) / 1024.0)
                                 .c_str());
   }
@@ -353,8 +367,7 @@ int main(int argc, char** argv) {
       o.lod = level;
     }
     if (o.look_from.empty() != o.look_at.empty()) throw CLI::ValidationError("--look-from and --look-at go together");
-    glm::vec3 v;
-    if (!o.look_from.empty() && (!parse_vec3(o.look_from, v) || !parse_vec3(o.look_at, v)))
+    if (!o.look_from.empty() && (!cook::parse_point(o.look_from) || !cook::parse_point(o.look_at)))
       throw CLI::ValidationError("--look-from/--look-at", "not x,y,z");
     if (!o.screenshot.empty()) cook::image_format_for(o.screenshot);
     if (!o.compare.empty() && o.screenshot.empty()) throw CLI::ValidationError("--compare", "needs --screenshot");

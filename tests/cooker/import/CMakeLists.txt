@@ -4,6 +4,7 @@ target_sources(slf_cooker_tests PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_samples_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_geometry_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gltf_hostile_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/camera_test.cpp
 )
 target_compile_definitions(slf_cooker_tests PRIVATE
   SLF_GLTF_SAMPLES="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples")

@@ -27,9 +27,9 @@ struct DrawOptions {
   std::optional<int> lod_level;
   float lod_bias = 0.0f;
   // Texel placement: the four nearest texels' HRDFs, bilinearly (four decodes), or the
-  // nearest's. Bilinear by default: on the content scene it gains 1.2 dB of image PSNR and
-  // removes the texel blocks, and bilinear one LOD level coarser beats nearest at full detail
-  // for about the same time (docs/runtime.md, "Measured").
+  // nearest's. Bilinear by default: on the content scene it gains up to 1.2 dB of image PSNR
+  // and removes the texel blocks, and bilinear two LOD levels coarser beats nearest at full
+  // detail in the same time or less (docs/runtime.md, "Texel mode").
   int texel_mode = SLF_TEXEL_BILINEAR;
   int debug_view = SLF_VIEW_RADIANCE;     // SLF_VIEW_*
   bool slf = true;                        // false: every object with its glTF material
