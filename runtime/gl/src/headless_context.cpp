@@ -96,7 +96,7 @@ GlResult<HeadlessContext> HeadlessContext::create() {
     const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
     out.description_ = fmt::format("{}, {}, {}", platform, renderer ? renderer : "?", version ? version : "?");
-    return std::move(out);
+    return out;
   }
   return GlResult<HeadlessContext>::failure(why);
 }

@@ -64,7 +64,7 @@ GlResult<Program> build_program(const std::vector<ShaderStage>& stages, const st
     for (const ShaderStage& s : stages) names += (names.empty() ? "" : " + ") + s.path;
     return GlResult<Program>::failure(fmt::format("shaders {}: do not link:\n{}", names, log.c_str()));
   }
-  return std::move(program);
+  return program;
 }
 
 GlResult<std::string> check_context() {
