@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.25)
 project(slfkit VERSION 0.1.0 LANGUAGES CXX)
 
@@ -11,13 +12,19 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(slf_target)
 
-find_package(glm REQUIRED)
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(TBB REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(fmt REQUIRED)
+# Shared libraries (-DBUILD_SHARED_LIBS=ON): every library follows it; the static pieces linked
+# into them are position independent, inline functions stay hidden, and the installed tools
+# find the libraries next to them.
+if(BUILD_SHARED_LIBS)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
+
+include(slf_dependencies)
 
 add_subdirectory(tools/common)
 add_subdirectory(runtime)
@@ -33,3 +40,5 @@ endif()
 if(SLF_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(slf_install)

@@ -1,14 +1,14 @@
+# SPDX-License-Identifier: Apache-2.0
 # slf-bench: performance goals as a measured table (never as timed tests).
 add_executable(slf-bench slf_bench.cpp)
-target_link_libraries(slf-bench PRIVATE slf::cooker CLI11::CLI11 fmt::fmt)
+target_link_libraries(slf-bench PRIVATE slfkit::cooker CLI11::CLI11 fmt::fmt)
 slf_target_defaults(slf-bench)
 target_compile_options(slf-bench PRIVATE -Wno-conversion -Wno-shadow)
 
 # slf-bake-bench: the bake's rays/s against raw Embree and shared_incident vs per_direction at
 # equal RMSE (docs/bake.md, "Measurement"). It calls rtcIntersect1 / rtcOccluded1 itself.
-find_package(embree 3 REQUIRED)
 add_executable(slf-bake-bench bake_bench.cpp)
-target_link_libraries(slf-bake-bench PRIVATE slf::cooker embree TBB::tbb CLI11::CLI11 fmt::fmt)
+target_link_libraries(slf-bake-bench PRIVATE slfkit::cooker embree TBB::tbb CLI11::CLI11 fmt::fmt)
 slf_target_defaults(slf-bake-bench)
 target_compile_options(slf-bake-bench PRIVATE -Wno-conversion -Wno-shadow)
 target_compile_definitions(slf-bake-bench PRIVATE SLF_DUCK_GLTF="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples/Duck/glTF/Duck.gltf")
@@ -16,17 +16,17 @@ target_compile_definitions(slf-bake-bench PRIVATE SLF_DUCK_GLTF="${PROJECT_SOURC
 # Measurements that print a table (docs/bake.md "Measurement", docs/format.md "Measured sizes").
 add_executable(slf-bake-speedup-bench bake_speedup_bench.cpp)
 target_include_directories(slf-bake-speedup-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests) # the test scenes
-target_link_libraries(slf-bake-speedup-bench PRIVATE slf::cooker embree TBB::tbb fmt::fmt)
+target_link_libraries(slf-bake-speedup-bench PRIVATE slfkit::cooker embree TBB::tbb fmt::fmt)
 slf_target_defaults(slf-bake-speedup-bench)
 target_compile_options(slf-bake-speedup-bench PRIVATE -Wno-conversion -Wno-shadow)
 
 add_executable(slf-format-bench format_bench.cpp)
-target_link_libraries(slf-format-bench PRIVATE slf::cooker fmt::fmt)
+target_link_libraries(slf-format-bench PRIVATE slfkit::cooker fmt::fmt)
 slf_target_defaults(slf-format-bench)
 target_compile_options(slf-format-bench PRIVATE -Wno-conversion -Wno-shadow)
 
 # slf-gpu-bench: the GPU runtime's frame times, image PSNR, bytes and streaming times
 # (docs/runtime.md, "Measured"), headless through EGL.
 add_executable(slf-gpu-bench gpu_bench.cpp)
-target_link_libraries(slf-gpu-bench PRIVATE slf::view CLI11::CLI11 fmt::fmt)
+target_link_libraries(slf-gpu-bench PRIVATE slfkit::view CLI11::CLI11 fmt::fmt)
 slf_target_defaults(slf-gpu-bench)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-bake-bench: the bake's performance goals as one table measured in one run (issue 3,
 // "Benchmark"; never a timed test):
 //   (a) rays per second of the bake (BakeStats' counts of EmbreeScene::intersect / ::occluded

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-bake-speedup-bench: a measurement, not a test (build/bench/slf-bake-speedup-bench):
 // bake time of the shared-incident estimator against the per-direction path tracer at about
 // equal RMSE against a high-sample reference, on small glossy scenes (a GGX floor, alpha 0.2 and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-format-bench: the numbers in docs/format.md ("Measured sizes"): a Figure 4 object
 // (make_fig4_sphere defaults: 1024 HRDFs, 32x16) encoded with CEOB and CPCA at the paper's
 // per-plane settings, each section type's bytes stored raw vs zstd. A measurement that prints

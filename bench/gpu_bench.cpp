@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-gpu-bench: the GPU runtime measured (docs/runtime.md, "Measured"). For each cooked scene
 // and each method whose asset sits beside it, headless through EGL:
 //   - streaming: the time from creating the AssetStreamer to the first frame in which every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-bench: codec speed on the Figure 4 sphere, as one table measured in one run:
 // training time per cluster, encode time per HRDF and single-sample decode throughput for
 // each method, at (as near as the methods allow) equal bytes, with ratios to CPCA.

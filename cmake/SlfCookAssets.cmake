@@ -1,6 +1,8 @@
+# SPDX-License-Identifier: Apache-2.0
 # SlfCookAssets.cmake: cook glTF scenes into surface light field assets as part of a build.
 #
-#   include(/path/to/slfkit/cmake/SlfCookAssets.cmake)
+#   find_package(slfkit CONFIG REQUIRED)                  # an installed slfkit, or
+#   include(/path/to/slfkit/cmake/SlfCookAssets.cmake)   # a source tree
 #   slf_cook_assets(TARGET <name>
 #                   SCENES <scene.gltf|scene.glb>...
 #                   [OPTIONS <slf-cook flags>...]
@@ -56,7 +58,8 @@
 # The slf-cook executable
 #   SLF_COOK_EXECUTABLE (cache variable): a path, an executable target name, or a generator
 #   expression. Default: $<TARGET_FILE:slf-cook> when the slf-cook target exists (inside the
-#   slfkit build), else the program slf-cook found on the PATH. A target (slf-cook or an
+#   slfkit build), else the installed package's slfkit::slf-cook (find_package(slfkit) includes
+#   this module), else the program slf-cook found on the PATH. A target (slf-cook or an
 #   imported one) is a target-level dependency of the cooks; a path is a file-level one. Either
 #   way, a rebuilt slf-cook re-cooks every scene.
 
@@ -82,6 +85,9 @@ function(_slf_cook_resolve_executable search_path)
   endif()
   if(TARGET slf-cook)
     set(SLF_COOK_EXECUTABLE "$<TARGET_FILE:slf-cook>" CACHE STRING
+        "slf-cook used by slf_cook_assets(): a path, an executable target or a generator expression" FORCE)
+  elseif(TARGET slfkit::slf-cook)
+    set(SLF_COOK_EXECUTABLE "slfkit::slf-cook" CACHE STRING
         "slf-cook used by slf_cook_assets(): a path, an executable target or a generator expression" FORCE)
   elseif(search_path)
     unset(SLF_COOK_EXECUTABLE CACHE)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # slf_target_defaults(<target>): the project's language level and warnings, set on one
 # target at a time so that nothing leaks into dependencies or consumers.
 function(slf_target_defaults target)

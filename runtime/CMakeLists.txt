@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # slf_runtime: the shipping core. GLM, fmt, zstd and xxHash only: no Eigen, Embree, tinygltf or
 # GL, so the format, the reference decoders and the math build and test with no display.
 # Folders (include/slf/<folder>/ mirrors src/<folder>/):
@@ -6,10 +7,6 @@
 #   math    concentric mapping, tangent frames, YCbCr, the SH basis
 #   format  the .slf layout, the asset, the reader and its diagnostics
 #   decode  the CPU reference decoders, one file per method
-find_package(PkgConfig REQUIRED)
-# GLOBAL: the cooker's writer and the tests link the same imported targets.
-pkg_check_modules(slf_zstd REQUIRED IMPORTED_TARGET GLOBAL libzstd)
-pkg_check_modules(slf_xxhash REQUIRED IMPORTED_TARGET GLOBAL libxxhash)
 
 add_library(slf_runtime
   src/core/hrdf_plane.cpp
@@ -31,8 +28,13 @@ add_library(slf_runtime
   src/decode/sh_decode.cpp
   src/decode/ksvd_decode.cpp
 )
-add_library(slf::runtime ALIAS slf_runtime)
-target_include_directories(slf_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(slfkit::runtime ALIAS slf_runtime)
+# slf/core/version.h: the project version, generated into the build tree.
+configure_file(src/core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/slf/core/version.h @ONLY)
+target_include_directories(slf_runtime PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include;${CMAKE_CURRENT_BINARY_DIR}/include>"
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(slf_runtime PROPERTIES EXPORT_NAME runtime)
 target_link_libraries(slf_runtime PUBLIC glm::glm PRIVATE fmt::fmt PkgConfig::slf_zstd PkgConfig::slf_xxhash)
 slf_target_defaults(slf_runtime)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Linear radiance to the screen: 2^exposure, then the sRGB transfer function, clamped (the
 // same mapping as slf-render's and slf-view's PNG screenshots).
 #version 450 core

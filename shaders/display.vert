@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A full-screen triangle for the display pass (display.frag).
 #version 450 core
 out vec2 v_uv;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The GPU layout of a surface light field, shared by C++ (runtime/gl, which uploads it) and
    GLSL (shaders/, which decode it): one definition, so the two can never disagree. Plain
    #defines only, valid in both languages. docs/runtime.md describes each resource.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The glTF material with a surface light field: fragment stage. The outgoing radiance towards
 // the eye is decoded from the object's HRDFs (decode/decode.glsl): the view direction in the
 // surface's tangent frame, exactly as the bake defined it (common/frame.glsl), selects the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The glTF material with a surface light field: vertex stage. Geometry is in world space (the
 // cooked scene's meshes, placed as the bake placed them); the frame attributes are the ones
 // the bake used (normal, and TANGENT where the primitive has UVs).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 include(GoogleTest)
 
 # One test executable per library, labelled for CTest (ctest -L unit, -L cli) and prefixed with
@@ -14,7 +15,7 @@ add_executable(slf_runtime_tests
   runtime/math/sh_basis_test.cpp
 )
 target_include_directories(slf_runtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(slf_runtime_tests PRIVATE slf::runtime GTest::gtest_main)
+target_link_libraries(slf_runtime_tests PRIVATE slfkit::runtime GTest::gtest_main)
 slf_target_defaults(slf_runtime_tests)
 target_compile_options(slf_runtime_tests PRIVATE -Wno-conversion)
 
@@ -35,7 +36,7 @@ add_executable(slf_cooker_tests
   cooker/eval/quality_pin_test.cpp
 )
 target_include_directories(slf_cooker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(slf_cooker_tests PRIVATE slf::cooker TBB::tbb GTest::gtest_main)
+target_link_libraries(slf_cooker_tests PRIVATE slfkit::cooker TBB::tbb GTest::gtest_main)
 target_compile_definitions(slf_cooker_tests PRIVATE SLF_QUALITY_TABLE="${CMAKE_CURRENT_SOURCE_DIR}/data/quality_table.csv")
 slf_target_defaults(slf_cooker_tests)
 target_compile_options(slf_cooker_tests PRIVATE -Wno-conversion -Wno-shadow)
@@ -63,3 +64,12 @@ add_test(NAME quality.sweep COMMAND slf_cooker_tests --gtest_also_run_disabled_t
 set_tests_properties(quality.sweep PROPERTIES LABELS quality TIMEOUT 300)
 
 add_subdirectory(fuzz)
+
+# The installed package: cmake --install into a temporary prefix, then tests/consumer built
+# against it alone (find_package, slf_cook_assets, pkg-config).
+if(CMAKE_GENERATOR MATCHES "Ninja")
+  add_test(NAME package.consumer COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+    -DNINJA=${CMAKE_MAKE_PROGRAM} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/consumer_test.cmake)
+  set_tests_properties(package.consumer PROPERTIES LABELS cli TIMEOUT 600)
+endif()

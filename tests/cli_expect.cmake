@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # expect_cli(<expected exit code> <regex the output must match, or "">
 #            COMMAND <program> <args...>): runs a CLI as a process, fails the test with its
 # stdout and stderr when the exit code or the output is not as expected. Shared by the CLI

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the atomic write path (cooker/include/slf/cook/write/staged_file.h) may leave behind:
 // nothing but its targets. Its temporaries are named ".<target>.tmp-XXXXXX" beside them.
 #pragma once

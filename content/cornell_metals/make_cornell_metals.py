@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes cornell_metals.gltf + cornell_metals.bin, slfkit's bundled demo scene.
 
 A Cornell-box-like room (metres, about 2 m on a side, open towards +Z) echoing the scenes of

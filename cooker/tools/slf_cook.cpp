@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-cook: glTF scene in, compressed surface light field asset out. A thin shell over
 // slf::cook::cook_scene: arguments and the JSON config, progress, the report, the depfile and
 // exit codes (docs/cook.md).
@@ -14,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "slf/core/version.h"
 #include "slf/tool/stage_progress.h"
 #include "slf/tool/tool.h"
 #include "slf/cook/encode/codec_registry.h"
@@ -87,6 +89,7 @@ std::string flag_for(std::string key) {
 
 int main(int argc, char** argv) {
   CLI::App app{"slf-cook: bake and compress the surface light fields of a glTF scene into a .slf asset"};
+  app.set_version_flag("--version", std::string("slf-cook ") + std::string(slf::kVersion));
   std::string scene, out, config, angular, report_path, cache, placement, environment, depfile;
   std::vector<std::string> methods;
   std::vector<std::uint32_t> sparsity;
@@ -123,6 +126,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return fail(ExitCode::invalid_arguments, fmt::format("command line: {}\nRun with --help for the options.", e.what()));

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-eval: the rate-distortion sweep of the paper's Figure 4 (CEOB, CPCA, K-SVD and SH at
 // 2..64 coefficients) on the synthetic Figure 4 sphere or on HRDFs from a .npy file.
 // A thin shell: argument parsing, progress and exit codes; the work is slf::cook's.
@@ -11,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "slf/core/version.h"
 #include "slf/cook/encode/codec_registry.h"
 #include "slf/cook/eval/evaluate.h"
 #include "slf/tool/stage_progress.h"
@@ -39,6 +41,7 @@ int fail(ExitCode code, const std::string& what) { return tools::fail(kTool, cod
 
 int main(int argc, char** argv) {
   CLI::App app{"slf-eval: compare CEOB, CPCA, K-SVD and SH on surface light field data (the paper's Figure 4)"};
+  app.set_version_flag("--version", std::string("slf-eval ") + std::string(slf::kVersion));
   std::string input, csv;
   EvalSettings settings;
   SweepConfig& config = settings.sweep;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-render: a path-traced pinhole view of a glTF scene, the ground truth that decoded
 // surface light fields are compared against. A thin shell over slf::cook::render_scene:
 // arguments, progress and exit codes (slf/tool/tool.h).
@@ -11,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "slf/core/version.h"
 #include "slf/cook/render/render_scene.h"
 #include "slf/tool/stage_progress.h"
 #include "slf/tool/tool.h"
@@ -25,6 +27,7 @@ constexpr const char* kTool = "slf-render";
 int main(int argc, char** argv) {
   using namespace slf::cook;
   CLI::App app{"slf-render: path-traced reference view of a glTF scene (EXR/PFM linear radiance, PNG tone-mapped)"};
+  app.set_version_flag("--version", std::string("slf-render ") + std::string(slf::kVersion));
   std::string scene_path, output, size = "512x512", look_from, look_at;
   int camera = -1;
   float fov = 45.0f, exposure = 0.0f;

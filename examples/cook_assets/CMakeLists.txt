@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A standalone project that cooks the bundled content scene with slf_cook_assets()
 # (cmake/SlfCookAssets.cmake), on fast settings (seconds, not minutes):
 #

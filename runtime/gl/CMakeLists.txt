@@ -1,9 +1,7 @@
+# SPDX-License-Identifier: Apache-2.0
 # slf_runtime_gl: the GPU half of the runtime (OpenGL 4.5 core through libepoxy): shaders
 # embedded from shaders/, GPU resources of cooked objects, streaming, and the material
 # programs. A separate target, so slf_runtime keeps building and testing with no GL at all.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SLF_EPOXY REQUIRED IMPORTED_TARGET epoxy)
-pkg_check_modules(SLF_EGL REQUIRED IMPORTED_TARGET egl)
 
 set(SLF_SHADER_DIR ${PROJECT_SOURCE_DIR}/shaders)
 file(GLOB_RECURSE SLF_SHADER_FILES CONFIGURE_DEPENDS ${SLF_SHADER_DIR}/*.glsl ${SLF_SHADER_DIR}/*.vert
@@ -26,9 +24,13 @@ add_library(slf_runtime_gl
   src/material.cpp
   ${SLF_SHADER_CPP}
 )
-add_library(slf::runtime_gl ALIAS slf_runtime_gl)
-target_include_directories(slf_runtime_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${SLF_SHADER_DIR})
-target_link_libraries(slf_runtime_gl PUBLIC slf::runtime PkgConfig::SLF_EPOXY PRIVATE PkgConfig::SLF_EGL fmt::fmt)
+add_library(slfkit::runtime_gl ALIAS slf_runtime_gl)
+# The shader sources are installed as data (share/slfkit/shaders), and slf_layout.h, which C++
+# and GLSL share, is found there too: an engine's own material shaders #include the same files.
+target_include_directories(slf_runtime_gl PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include;${SLF_SHADER_DIR}>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR};${CMAKE_INSTALL_DATADIR}/slfkit/shaders>")
+set_target_properties(slf_runtime_gl PROPERTIES EXPORT_NAME runtime_gl)
+target_link_libraries(slf_runtime_gl PUBLIC slfkit::runtime PkgConfig::slf_epoxy PRIVATE PkgConfig::slf_egl fmt::fmt)
 slf_target_defaults(slf_runtime_gl)
 
 add_subdirectory(view)

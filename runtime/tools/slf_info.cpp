@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-info: what is in an .slf file, and whether it is valid. A thin shell over the runtime's
 // reader (slf_reader.h); it links slf_runtime only, so it ships with the decoder.
 //
@@ -16,6 +17,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "slf/core/version.h"
 #include "slf/tool/tool.h"
 #include "slf/core/raw_slf.h"
 #include "slf/format/slf_reader.h"
@@ -225,6 +227,7 @@ int info(const std::string& path, bool json) {
 
 int main(int argc, char** argv) {
   CLI::App app{"slf-info: show the contents of an .slf file, or validate it"};
+  app.set_version_flag("--version", std::string("slf-info ") + std::string(slf::kVersion));
   std::string path;
   bool validate_only = false, json = false;
   app.add_option("file", path, "The .slf file")->required();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The concentric map (Shirley & Chiu 1997) and its equal-area lift to the hemisphere: the
 // GLSL twin of runtime/src/math/concentric_map.cpp, line for line, so that the shaders find
 // the same HRDF cell for a direction as the cooker did (tests/runtime/gl compare them).

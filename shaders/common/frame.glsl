@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The tangent frame of a surface point, the GLSL twin of runtime/src/math/tangent_frame.cpp:
 // the bake defined every HRDF's directions in exactly this frame (docs/bake.md), from the
 // interpolated normal and, where the primitive has UVs, the interpolated tangent (the glTF

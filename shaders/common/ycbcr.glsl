@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Linear YCbCr -> linear RGB with BT.709's luma weights: the GLSL twin of
 // runtime/include/slf/math/ycbcr.h (no offsets, no gamma: the planes are signed radiance).
 #ifndef SLF_YCBCR_GLSL

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CEOB decode, the paper's Eq. 4: H(xi1, xi2) = sum_j s_j U(xi1, r_j) V(xi2, c_j) with the
 // exemplar pair of the HRDF's cluster. The U and V rows are texture rows filtered linearly
 // along the direction axis, so interpolating between cells (bilinear in the HRDF) costs

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CPCA decode, the paper's Eq. 3: H = mu + sum_j c_j V_j with the HRDF's cluster's mean and
 // components, each an m2 x m1 texture layer filtered bilinearly. GLSL twin of
 // runtime/src/decode/cpca_decode.cpp.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The dispatch: one object's surface light field at a direction, per plane and as linear RGB.
 // The method is chosen at compile time (SLF_METHOD, slf_layout.h) so a material program holds
 // one method's code only; implementations stay in their own files (STYLE.md 11).

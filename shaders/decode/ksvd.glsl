@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // K-SVD decode: the sparse sum of the cluster's atoms, H = sum_j x_j d_{a_j}, each atom an
 // m2 x m1 texture layer filtered bilinearly. GLSL twin of runtime/src/decode/ksvd_decode.cpp.
 #ifndef SLF_DECODE_KSVD_GLSL

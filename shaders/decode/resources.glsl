@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The resources of one object's surface light field as the shaders see them (slf_layout.h):
 // per plane its HRDF info and coefficient layers (SSBOs) and its dictionary textures, and the
 // object's uniform block. Included by every decode include; the method is a compile-time

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SH decode: the real spherical-harmonic series of the HRDF's coefficients, evaluated at the
 // direction itself (not a cell), Sloan et al. 2003. The basis is runtime/src/math/sh_basis.cpp's
 // (orthonormal real SH, no Condon-Shortley phase), by the same recurrences, band by band; the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU-vs-CPU decode (tests/runtime/gl/gpu_decode_test.cpp): each invocation decodes one plane
 // of one HRDF at one point of the unit square, through exactly the material's decode includes,
 // and writes the value for the test to compare with the C++ reference decoders.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The CMake integration (cmake/SlfCookAssets.cmake) end to end: builds examples/cook_assets with
 # Ninja against this tree's slf-cook and checks that exactly the changed scenes re-cook.
 if(CMAKE_GENERATOR MATCHES "Ninja")
@@ -13,3 +14,8 @@ add_test(NAME slf_cook_assets COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/slf_cook_assets_test.cmake)
 set_tests_properties(slf_cook_assets PROPERTIES LABELS cli TIMEOUT 120
   SKIP_REGULAR_EXPRESSION "slf_cook_assets_test: SKIPPED")
+
+# Every file of ours names its licence (LICENSE, the README).
+add_test(NAME license.spdx COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/spdx_test.cmake)
+set_tests_properties(license.spdx PROPERTIES LABELS unit)

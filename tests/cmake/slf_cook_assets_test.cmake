@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # slf_cook_assets() (cmake/SlfCookAssets.cmake) end to end, through examples/cook_assets:
 #
 #   cmake -DSLF_COOK=<slf-cook> -DSOURCE_DIR=<slfkit source> -DWORK_DIR=<scratch>
@@ -31,13 +32,8 @@ set(example "${SOURCE_DIR}/examples/cook_assets")
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 
-function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "slf_cook_assets_test: ${what}: exit ${rc}\ncommand: ${ARGN}\nstdout: ${out}\nstderr: ${err}")
-  endif()
-  set(out "${out}${err}" PARENT_SCOPE)
-endfunction()
+set(RUN_STEP_TEST slf_cook_assets_test)
+include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
 
 function(configure build)
   run("configure ${build}" "${CMAKE_COMMAND}" -S "${example}" -B "${build}" -G Ninja

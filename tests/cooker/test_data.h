@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Small structured HRDF sets for the cooker's unit tests: each HRDF is a diffuse level plus
 // one or two glossy lobes around directions drawn near one of a few "material" centres, so
 // the data has clusters, angular structure and high-frequency content, like a baked SLF.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer target for the .slf reader (slf_reader_fuzz.cpp), built from the reader's sources
 # with -fsanitize=fuzzer,address,undefined. libFuzzer needs clang: with a clang build it is an
 # ordinary target; with g++ (the default) a custom command compiles it with Debian's clang++,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target for the .slf reader: any bytes must give an Error or an asset whose planes
 // pass validate() and decode without faults (under ASan and UBSan), and whose sample lookups
 // name only the object's HRDFs. Each input runs twice:

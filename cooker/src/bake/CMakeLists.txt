@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The SLF bake (docs/bake.md, "The SLF bake"): HRDFs of sample points into a RawSlf, and the
 # RawSlf cache. xxHash is the imported target runtime/CMakeLists.txt creates (GLOBAL).
 set(SLF_BAKE_SOURCES

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // based on: Veach 1997, PhD thesis, Sec. 9.2.2 (the multi-sample model and the balance
 // heuristic: a sample x of strategy s weighs f(x) / sum_k N_k p_k(x), unbiased as long as the
 // weights of the strategies that can produce x sum to one); Shirley & Chiu 1997 (the

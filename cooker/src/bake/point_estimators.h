@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The two per-point HRDF estimators of the SLF bake (slf_bake.h; equations in docs/bake.md,
 // "The SLF bake"). Internal to cooker/src/slfbake.
 #pragma once

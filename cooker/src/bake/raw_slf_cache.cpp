@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The RawSlf cache: an explicit hash of the bake's inputs (XXH3-128, Collet's xxHash) and a
 // small checksummed file per entry (layout in raw_slf_cache.h).
 #include "slf/cook/bake/raw_slf_cache.h"

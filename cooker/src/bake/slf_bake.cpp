@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SLF bake's driver: parameter checks, the parallel loop over sample points (oneTBB, one
 // Rng stream per point), progress and cancellation, YCbCr conversion and Eq. 5's peak. The
 // estimators are in point_estimators.cpp.

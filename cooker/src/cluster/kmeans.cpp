@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // K-Means++ seeding and k-medians under the L1 norm (the paper, Section 2).
 #include "slf/cook/cluster/kmeans.h"
 

@@ -1,2 +1,3 @@
+# SPDX-License-Identifier: Apache-2.0
 # What every stage shares: the cooker's error type.
 target_sources(slf_cooker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cook_error.cpp)

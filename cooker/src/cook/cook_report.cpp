@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a cook says about itself: the JSON report (slf-cook --report, docs/cook.md lists the
 // fields) and the Make-syntax depfile that build systems read (--depfile).
 #include <cmath>
@@ -6,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "slf/cook/cook/cook.h"
+#include "slf/core/version.h"
 
 namespace slf::cook {
 
@@ -28,6 +30,7 @@ report_json metrics_json(const PlaneMetrics& m) {
 std::string cook_report_json(const CookReport& report) {
   using json = report_json;
   json j;
+  j["generator"] = std::string(kGenerator);
   j["seconds"] = {{"import", report.import_seconds}, {"place", report.place_seconds}, {"bake", report.bake_seconds},
                   {"cluster", report.cluster_seconds}, {"encode", report.encode_seconds},
                   {"write", report.write_seconds}, {"total", report.total_seconds}};

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "slf/cook/cook/cooked_gltf.h"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../import/safe_files.h"
+#include "slf/core/version.h"
 
 namespace slf::cook {
 namespace {
@@ -141,6 +143,7 @@ std::vector<StagedFile> stage_cooked_gltf(const CookedGltfInput& input, const fs
       ext["uri"] = input.slf_uri;
       ext["method"] = std::string(method_name(input.method));
       ext["lodLevels"] = input.lod_levels;
+      ext["generator"] = std::string(kGenerator);
       if (!ext.contains("instances") || !ext["instances"].is_array()) ext["instances"] = json::array();
       ext["instances"].push_back({{"node", p.gltf_node}, {"object", input.asset_object[m]}, {"part", part}});
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The encoding cache (internal to the cook): each object's encoding with one method, stored
 // as a one-object .slf under a hash of everything the encoding depends on, so that a re-cook
 // with unchanged inputs neither clusters nor encodes (docs/cook.md, "Caches").

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Encoding (docs/codecs.md): the codec interface and its registry, one file pair per codec in
 # codecs/, a plane at a time (encode_plane) and a whole object (encode_object).
 target_sources(slf_cooker PRIVATE

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The research harness, off the production pipeline: the synthetic Figure 4 sphere, .npy input
 # and the codec sweep behind slf-eval.
 target_sources(slf_cooker PRIVATE

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // NumPy .npy reader and writer for HRDF arrays (npy_io.h).
 //
 // based on: the NPY format specification, numpy/lib/format.py (NEP 1): magic "\x93NUMPY",

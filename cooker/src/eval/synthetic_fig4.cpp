@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's Figure 4 scene as direct-lighting HRDFs (synthetic_fig4.h, fig4_scene.h).
 //
 // based on: Miandji, Kronander & Unger 2013, Section 5 and Figure 4 (a glossy sphere lit by

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bounds-checked accessor reading (accessor_read.h).
 //
 // based on: the glTF 2.0 specification, sections 3.6.2 (accessors: byteOffset, byteStride,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bounds-checked reading of glTF accessors (plain, strided, sparse, normalized integers) from
 // a tinygltf::Model whose buffers hold the real bytes. Nothing is read before the whole range
 // byteOffset + stride * count has been checked against its bufferView, and the bufferView

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Draco decoding for KHR_draco_mesh_compression (draco_decode.h).
 //
 // based on: the KHR_draco_mesh_compression specification (the extension object's bufferView

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // KHR_draco_mesh_compression: decoding a primitive's Draco bufferView with the Draco library
 // (Debian's libdraco 1.5.5) into plain arrays, checked against the caps and index ranges.
 #pragma once

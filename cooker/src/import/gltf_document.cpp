@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Loading the glTF document through tinygltf with guarded file access (gltf_document.h).
 #include "gltf_document.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Loading the glTF document: the file's bytes (JSON or GLB) into a tinygltf::Model, with every
 // external file approved beforehand (safe_files.h) and read through the importer's budget.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // glTF 2.0 import into a world-space Scene (gltf_import.h): images, materials, lights and
 // cameras, then the node hierarchy, decoding each mesh primitive once and placing it per
 // node instance.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Image decoding with format and size checks (image_decode.h).
 //
 // based on: the PNG signature (ISO/IEC 15948, 5.2: 89 50 4E 47 0D 0A 1A 0A), the JPEG SOI

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Decoding texture images (PNG and JPEG only) and lat-long environment maps (Radiance .hdr)
 // with stb_image (Debian's libstb), after checking the format from the magic bytes and the
 // dimensions from the header, so a hostile header cannot ask for a huge allocation.

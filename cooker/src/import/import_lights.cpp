@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Area lights (emissive primitives) and the environment (importer.h): the options'
 // colour or .hdr, else the default sky when the scene has no light at all.
 #include "importer.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // glTF images, textures and materials into the Scene (importer.h): the metallic-roughness
 // model with its extensions, and slfkit's own material extras (docs/import.md).
 #include "importer.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The glTF node hierarchy (importer.h): world transforms (glTF 2.0, 3.5), and the mesh
 // instances, cameras and punctual lights placed at each node.
 #include "importer.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Decoding glTF mesh primitives (importer.h): accessors or Draco, every index and primitive
 // type, generated normals and tangents, once per primitive however many nodes use it.
 #include "importer.h"

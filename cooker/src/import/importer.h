@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The glTF importer's state and its parts, one file per concept: gltf_import.cpp (the
 // document, the order of work, import_gltf), import_materials.cpp (images, textures,
 // materials), import_primitives.cpp (decoding mesh primitives), import_nodes.cpp (the node

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Topology, transforms, normals and tangents for imported primitives (mesh_build.h).
 //
 // based on: the glTF 2.0 specification, 3.7.2.1 (primitive topologies), 3.7.2.1 "meshes"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // From a decoded glTF primitive (local space, any topology) to a scene Primitive (world-space
 // triangle list with normals and tangents): topology conversion, node transform, winding fix
 // for mirroring transforms, NaN/Inf triangle removal, normal and tangent generation.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Safe file access for the importer (safe_files.h).
 //
 // based on: RFC 3986 sections 2.1 (percent-encoding) and 4.2 (relative references); the

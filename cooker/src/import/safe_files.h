@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading the files a glTF scene names, without trusting it: URIs are percent-decoded and must
 // resolve to a regular file inside the scene's folder; every read is capped in size and
 // counted against a total; .glb containers are validated before any chunk is used.

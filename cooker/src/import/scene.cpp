@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scene helpers (scene.h): texel fetch with exact sRGB decoding, texture sampling.
 //
 // based on: IEC 61966-2-1 (the sRGB transfer function); the glTF 2.0 specification, 3.8.4

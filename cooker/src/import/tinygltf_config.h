@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one way the importer includes tiny_gltf.h, so that every translation unit sees the same
 // configuration (the macros change inline member initialisers of tinygltf::TinyGLTF):
 // - TINYGLTF_NO_FS: tinygltf gets no file system of its own; it can read only what the

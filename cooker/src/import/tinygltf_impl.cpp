@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one translation unit that compiles tinygltf's implementation (JSON parsing into
 // tinygltf::Model, base64 data URIs, GLB chunk extraction), configured in tinygltf_config.h.
 // Built with warnings off (CMakeLists.txt): it is third-party code.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "slf/cook/measure/lod_metrics.h"
 
 #include "slf/core/lod.h"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Sample placement (docs/bake.md, "Sample placement"): texel grids in lightmap UV sets, or one
 # HRDF per vertex.
 set(SLF_PLACE_SOURCES

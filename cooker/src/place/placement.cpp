@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sample placement (placement.h): option validation, the choice of mode and UV set per
 // object, and vertex mode; texel mode is texel_raster.cpp, overlap detection uv_overlap.cpp.
 // Based on: Miandji, Kronander & Unger 2013, Sec. 3 (HRDFs on a regular (u, v) grid, or per

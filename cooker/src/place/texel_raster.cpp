@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Conservative texel rasterization and dilation (texel_raster.h, placement.h).
 //
 // Coverage asks whether a texel's square and a triangle share more than a sliver 1e-7 texels

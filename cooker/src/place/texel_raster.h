@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Texel-mode placement of one object (placement.h describes the rules): conservative
 // rasterization of its UV triangles into a res x res grid, one sample per covered texel,
 // then dilation by rings of 8-neighbours.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // 2D geometry for sample placement (uv_geometry.h). Clipping is Sutherland & Hodgman (1974);
 // the box-triangle test is the separating axis theorem as in Akenine-Moller's triangle-box
 // overlap test, reduced to 2D.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Exact-enough 2D geometry in UV space for sample placement: triangle areas, convex clipping,
 // a box-triangle separating-axis test and the nearest point of a triangle. Double precision
 // throughout, so that the tolerances in uv_overlap.cpp and texel_raster.cpp sit far above the

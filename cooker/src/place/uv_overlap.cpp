@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Overlap detection in UV space (uv_overlap.h): triangles are bucketed by their bounding
 // boxes in a uniform grid of about one triangle per cell, and each candidate pair is tested
 // once, in the cell that holds the lower corner of the two boxes' intersection, by the area

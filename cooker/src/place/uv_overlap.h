@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Overlap detection in a UV set: a lightmap needs every surface point to own its texels, so a
 // UV set in which two triangles cover the same UV region cannot hold a texel grid.
 #pragma once

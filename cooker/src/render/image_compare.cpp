@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "slf/cook/render/image_compare.h"
 
 #include <algorithm>

@@ -1,7 +1,7 @@
+# SPDX-License-Identifier: Apache-2.0
 # The path tracer (docs/bake.md): BSDFs, the Embree scene, lights, the path tracer and the
 # shared microfacet math. Embree 3 from Debian (libembree-dev); its CMake package names the
 # target `embree`.
-find_package(embree 3 REQUIRED)
 
 set(SLF_TRACE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/bsdf.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // based on: Walter et al. 2007, "Microfacet Models for Refraction through Rough Surfaces"
 // (GGX D, Eq. 33; the specular BRDF, Eq. 20); Heitz 2014, "Understanding the
 // Masking-Shadowing Function in Microfacet-Based BRDFs" (height-correlated G2, Eq. 99);

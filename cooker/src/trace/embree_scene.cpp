@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Embree 3 scene construction and ray queries (Embree 3 API reference: rtcNewDevice,
 // rtcSetDeviceErrorFunction, rtcSetNewGeometryBuffer, rtcIntersect1, rtcOccluded1).
 #include "slf/cook/trace/embree_scene.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // based on: Veach 1997, PhD thesis, Ch. 9 (light selection and densities for multiple
 // importance sampling); Shirley, Wang & Zimmerman 1996, "Monte Carlo Techniques for Direct
 // Lighting Calculations" (uniform cone sampling of spheres, uniform triangle sampling); Pharr,

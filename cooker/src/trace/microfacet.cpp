@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // based on: Walter et al. 2007 (GGX D, Eq. 33; G1, Eq. 34), Heitz 2014 (Lambda, Eq. 86; the
 // height-correlated G2, Eq. 99), Schlick 1994, Ashikhmin & Shirley 2000 (the diffuse falloff).
 #include "slf/cook/trace/microfacet.h"

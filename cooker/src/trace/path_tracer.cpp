@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // based on: Veach 1997, PhD thesis, Ch. 9 (multiple importance sampling, power heuristic,
 // Eq. 9.13) and Ch. 10; Arvo & Kirk 1990, "Particle Transport and Image Synthesis" (Russian
 // roulette); Pharr, Jakob & Humphreys, PBRT 4th ed., Sec. 13.4 (the path integrator's

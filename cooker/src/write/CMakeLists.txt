@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Writing: the .slf writer (the layout is the runtime's slf/format/slf_format.h) and the one
 # atomic write path every tool uses (staged_file.h). zstd is the imported target that
 # runtime/CMakeLists.txt creates.

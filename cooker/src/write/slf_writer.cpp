@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The .slf writer (slf_writer.h). Sections go in this order, so that a streamer finds
 // everything small first and then reads each object's bulk data in one pass: every object's
 // record, then every plane's record and LOD table, then per object its sample lookup (if any)

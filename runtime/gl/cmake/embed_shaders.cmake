@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Writes OUTPUT: a C++ file holding every file under SHADER_DIR as a string, so the GL
 # runtime resolves its shaders (and their #includes) with no files at run time. Run by the
 # build whenever a shader changes (runtime/gl/CMakeLists.txt).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-view: looks at a cooked scene in real time, the way an engine would draw it: the
 // geometry of the cooked glTF, the .slf its extension references streamed onto the GPU
 // (slf_runtime_gl), every surface decoded in the material shader. In a window (GLFW) with an
@@ -17,6 +18,7 @@
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "slf/core/version.h"
 #include "slf/gl/headless_context.h" // epoxy before GLFW: it must come before any GL header
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -330,6 +332,7 @@ int window(const Options& o, view::CookedScene& scene) {
 
 int main(int argc, char** argv) {
   CLI::App app{"slf-view: a cooked scene in real time, its surface light fields decoded on the GPU"};
+  app.set_version_flag("--version", std::string("slf-view ") + std::string(slf::kVersion));
   Options o;
   app.add_option("scene", o.scene, "A cooked scene (.gltf or .glb written by slf-cook)")->required();
   app.add_option("--screenshot", o.screenshot, "Render headless (EGL) to this image and exit: .pfm/.exr linear, .png tone mapped");

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CEOB reference decoder. based on: Miandji et al. 2013, Eq. 4: one element of H = U S V^T is
 // a sum over the T_i non-zeros of S of U(xi1, r) * s * V(xi2, c).
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CPCA reference decoder. based on: Miandji et al. 2013, Eq. 3: H_i(alpha) = mu(alpha) +
 // sum_j U(i, j) V(alpha, j), alpha = xi2 + xi1 * m2.
 #include <cstddef>

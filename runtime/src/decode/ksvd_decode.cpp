@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // K-SVD reference decoder. based on: Bryt & Elad 2008: H_i = D x_i with x_i sparse, so one
 // element is sum_t D(alpha, atom_t) x_t.
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Per-method halves of decode.h, one file each; the method table (core/method.cpp) names them
 // and decode.cpp dispatches through it. Cells here are in the
 // encoded resolution (plane.m1 x plane.m2).

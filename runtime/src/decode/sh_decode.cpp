@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SH reference decoder. based on: Sloan et al. 2003: the HRDF is a real SH series evaluated
 // at the cell's centre direction (the direction the codec fitted it at).
 #include <array>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Loading objects of an open .slf file (slf_reader.h): every record and section of an object
 // checked against the others, then decoded into the in-memory asset.
 #include "slf/format/slf_reader.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the reader's files share (slf_file.cpp: the container; object_loader.cpp: objects;
 // validate_file.cpp: every check at once). Not installed: the reader's private toolkit.
 #pragma once

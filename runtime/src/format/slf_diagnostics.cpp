@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The names of the reader's numbered diagnostics (slf_diagnostics.h): stable ids and names,
 // each with a broken fixture in tests/runtime/format/slf_info_test.cpp.
 #include "slf/format/slf_diagnostics.h"

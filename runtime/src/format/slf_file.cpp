@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The .slf container (slf_reader.h, docs/format.md): mapping the file, the header and the
 // section table, and each section's bytes. Order of checks: everything that decides where
 // later bytes are (header size, table bounds) before the header checksum, then the checksum,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The record codecs, checksums, bit packing and size rules of slf_format.h.
 #include "slf/format/slf_format.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // validate_file (slf_reader.h): every problem of a file at once, not only the first: the
 // container, every section's checksum and decompression, then every object.
 #include "slf/format/slf_reader.h"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the SLF bake (suites SlfBake*).
 set(SLF_BAKE_TEST_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/slf_bake_test.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bake stores each HRDF in the frame of its sample point's stored tangent, handedness
 // included: on a near-mirror floor whose UVs make the generated tangent left-handed (w = -1,
 // bitangent along +dP/dv), every HRDF peaks in the cell of the light's mirror direction in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "slf/cook/bake/raw_slf_cache.h"
 
 #include <cstdio>

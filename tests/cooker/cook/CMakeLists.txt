@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_test(NAME slf_cook_cli COMMAND ${CMAKE_COMMAND}
   -DSLF_COOK=$<TARGET_FILE:slf-cook> -DSLF_INFO=$<TARGET_FILE:slf-info>
   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_cook_cli
@@ -7,5 +8,4 @@ set_tests_properties(slf_cook_cli PROPERTIES LABELS cli)
 
 target_sources(slf_cooker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cook_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cook_config_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/emissive_scene_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cooked_tangents_test.cpp)
-find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(slf_cooker_tests PRIVATE nlohmann_json::nlohmann_json fmt::fmt)

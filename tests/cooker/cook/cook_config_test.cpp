@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The JSON cook config: every key reaches its setting, relative paths anchor at the config's
 // folder, and every mistake (unknown key, wrong type, out of range, bad JSON) is a CookError
 // naming the file and the key's path.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cook_scene end to end on a small generated scene: every method's asset validates, loads and
 // decodes (CPU reference) to exactly the encoder's own reconstruction; outputs do not depend on
 // the thread count or on the caches; the caches skip exactly the work whose inputs did not

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The cooked glTF carries the tangents the bake used (docs/cook.md, "Tangents"): a primitive with
 // NORMAL and UVs but no TANGENT gains the importer's generated tangents as a TANGENT accessor,
 // and importing the cooked glTF (as a runtime does) gives bit for bit the world-space tangents

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scene that first broke CEOB (issue 8): a glossy sphere on a Lambert floor, lit only by
 // two small emissive spheres. An emitter's HRDFs are nearly one constant matrix, so its clusters
 // hold many copies of one HRDF and fewer distinct HRDFs than exemplars. Every method must cook

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # slf-cook end to end on a shared sample: cook, validate with slf-info, determinism across
 # thread counts, the RawSlf cache on a re-run, and bad input leaving existing outputs intact.
 # Run by CTest with -DSLF_COOK=<binary> -DSLF_INFO=<binary> -DWORK_DIR=<scratch> -DSAMPLES=<dir>.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Quality pinned by a checked-in table (STYLE.md 9, like basis_universal's test mode): a small
 // rate-distortion sweep of every codec on the synthetic Figure 4 sphere, compared row by row
 // with tests/data/quality_table.csv within +-0.3 dB of Eq. 5 PSNR and +-1 % of bytes. A codec

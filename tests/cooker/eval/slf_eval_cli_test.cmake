@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # End-to-end checks of slf-eval as a process: a small sweep writes the documented CSV, and bad
 # arguments or input give the documented exit code and message without touching outputs.
 # Run by CTest with -DSLF_EVAL=<binary> -DWORK_DIR=<scratch dir>.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "slf/cook/eval/synthetic_fig4.h"
 
 #include <algorithm>

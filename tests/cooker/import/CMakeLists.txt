@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # glTF import tests (suites Gltf*). The third-party sample models are in the repository
 # (tests/data/gltf-samples, with their licences), so every test runs from a fresh clone.
 target_sources(slf_cooker_tests PRIVATE

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The view policy every tool shares (import/camera.h): an explicit view, then the named glTF
 // camera, then the first perspective camera, then a framing view; and --look-from/--look-at
 // parsing.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Geometry import on small hand-written files: node transforms, winding under mirrors,
 // topologies, index types, sparse and normalized accessors, generated normals and tangents,
 // NaN positions.

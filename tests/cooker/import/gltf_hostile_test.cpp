@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Hostile and broken files: each fails with an ImportError naming the file, the element and
 // the problem, before anything outside the scene folder is read or anything out of range is
 // touched.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every sample model of ../shared/data/gltf-samples imports; variants of one model agree;
 // lights, cameras, emissive materials and tangents come out as the files say.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Helpers for the glTF import tests: a fresh temporary folder per test, and a small builder of
 // .gltf files (JSON + one .bin buffer) so that each test states exactly the bytes it imports.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The stages together, on a shared sample: import -> place -> bake -> cluster/encode -> .slf
 // write -> read -> decode. Each stage has its own tests; this one checks that their contracts
 // fit (HRDF order, plane shapes, peak, placement metadata) and that what the reader gives back

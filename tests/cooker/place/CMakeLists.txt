@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of sample placement (suites Place*).
 set(SLF_PLACE_TEST_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/texel_placement_test.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scenes built by hand for the placement tests, and the helpers that read a SamplePoint back
 // through the Scene the way the bake's EmbreeScene::point() does (barycentric interpolation).
 #pragma once

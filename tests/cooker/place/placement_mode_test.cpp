@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Mode and UV-set selection with overlap detection, vertex mode, tangent frames at sample
 // points, determinism and option validation (suites PlaceOverlap, PlaceMode, PlaceVertex,
 // PlaceFrames, PlaceDeterminism, PlaceOptions).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Texel mode: conservative coverage, sample points on their triangles near their texels, and
 // dilation by exact rings (suites PlaceTexel, PlaceDilation).
 #include <algorithm>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 target_sources(slf_cooker_tests PRIVATE render_test.cpp image_compare_test.cpp)
 
 add_test(NAME slf_render_cli COMMAND ${CMAKE_COMMAND}

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Image comparison: PSNR against hand-computed values, the box filter as the pixel integral of a
 // supersampled image, side-by-side strips, and clear errors for mismatched sizes.
 #include "slf/cook/render/image_compare.h"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # slf-render as a process: a small render of a shared sample writes the image; bad arguments
 # and bad scenes give the documented exit codes and leave an existing output untouched.
 # Run by CTest with -DSLF_RENDER=<binary> -DWORK_DIR=<scratch> -DSAMPLES=<gltf-samples dir>.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the path tracer, BSDFs, lights and the Embree scene (suites Bake*).
 target_sources(slf_cooker_tests PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/bsdf_test.cpp

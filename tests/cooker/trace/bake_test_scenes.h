@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Small scenes built in code for the bake tests: quads, boxes and materials, with the
 // invariants scene.h promises (world space, unit normals, indices in range).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The single-precision GGX functions of the path tracer (bake/ggx_float.h) against the
 // double-precision reference functions of fig4_scene.h, over a grid of directions (elevations
 // from the normal to 0.01 degrees above the horizon, several azimuths) and roughnesses from

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the .slf writer against the runtime's reader and the golden bytes
 # (tests/runtime/format/golden_slf*.h).
 target_sources(slf_cooker_tests PRIVATE

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cooker side of the golden bytes: the writer must still produce exactly the frozen files of
 // the current version (golden_slf.h, format 1.1). To regenerate after an intended format
 // change (a new version), first keep the previous bytes for the reader's compatibility tests

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The writer: lossless round trips of real encodings (every method, subsampled chroma, every
 // compression mode), determinism, refusal of what cannot be stored exactly, and atomic writes.
 #include "slf/cook/write/slf_writer.h"

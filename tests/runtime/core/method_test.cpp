@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The method table (core/method.h): one row per Method, in order, and consistent with what the
 // layout validator, the format and the decoders expect of each method.
 #include "slf/core/method.h"

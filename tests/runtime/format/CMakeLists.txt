@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the .slf format and reader; they link slf_runtime alone. The writer's tests are in
 # tests/cooker/write.
 target_sources(slf_runtime_tests PRIVATE

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Golden bytes of the tiny asset (slf_test_util.h: tiny_asset(), with its sample lookup),
 // written by SlfGolden.DISABLED_Regenerate (slf_golden_writer_test.cpp). Never edit by hand:
 // these freeze format version 1.1 (golden_slf_1_0.h keeps 1.0's). kGoldenSlf stores every

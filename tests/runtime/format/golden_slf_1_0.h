@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Golden bytes of format version 1.0, frozen when version 1.1 (the sample lookup section)
 // replaced them in golden_slf.h: the tiny asset (slf_test_util.h: tiny_asset()) as the 1.0
 // writer wrote it, without a lookup. Never edit or regenerate: a 1.1 reader must keep loading

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shared layout helpers of slf_format.h: byte order, records, bit packing, fp16.
 #include "slf/format/slf_format.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // slf-info as a process: one deliberately broken fixture per diagnostic id (STYLE 7), each
 // made from the golden bytes by patching, with its exact expected `--validate` output and exit
 // code; plus the info and JSON outputs and the argument errors.

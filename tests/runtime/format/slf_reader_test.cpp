@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The reader against the golden bytes (1.1, and the frozen 1.0 ones) and hostile variants of
 // them: truncations, bit flips, lies in counts, offsets and sizes, zstd bombs, unknown features
 // and versions, broken sample lookups.

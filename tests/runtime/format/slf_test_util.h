@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared by the .slf tests of both test executables: the tiny hand-made asset that the golden
 // bytes freeze, field-by-field comparison, and helpers that patch a file and re-seal its
 // checksums so that a fixture reaches the check it is meant for.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the GPU runtime (slf_runtime_gl). The GL ones render headless through EGL on Mesa's
 # llvmpipe in CI (install-deps installs it); they may skip only where no OpenGL 4.5 core
 # context can be made, and scripts/check-skips fails CI then. Shader compile checks need no GL.
@@ -9,8 +10,7 @@ add_executable(slf_runtime_gl_tests
   image_psnr_test.cpp
 )
 target_include_directories(slf_runtime_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(slf_runtime_gl_tests PRIVATE slf::runtime_gl slf::view slf::cooker nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(slf_runtime_gl_tests PRIVATE slfkit::runtime_gl slfkit::view slfkit::cooker nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(slf_runtime_gl_tests PRIVATE SLF_GLSLANG="${SLF_GLSLANG_VALIDATOR}"
   SLF_GLTF_SAMPLES="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples"
   SLF_IMAGE_PSNR_TABLE="${PROJECT_SOURCE_DIR}/tests/data/image_psnr_table.csv")

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The small cooked scene the rendering tests share (scene_render_test.cpp, image_psnr_test.cpp):
 // a glossy floor with UVs and a gold box without, under one spherical light, cooked per method.
 #pragma once

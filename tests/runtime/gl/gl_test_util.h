@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the GL tests share: one headless OpenGL 4.5 core context for the whole test program
 // (EGL surfaceless on Mesa's llvmpipe in CI, a GPU elsewhere). A test may skip only where no
 // 4.5 context can be made at all, and says why (scripts/check-skips then fails CI, whose

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // GPU versus CPU (STYLE.md 10): the shaders' decode includes, run in a compute shader over
 // encoded planes of every method (real encodings of lobe HRDFs by the cooker's codecs, and
 // random planes), agree with the C++ reference decoders — exactly at cell centres (where the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The image-space PSNR of the SLF render against slf-render's path-traced reference of the same
 // camera, per method and texel mode, and with normal-only frames, pinned by a checked-in table
 // (tests/data/image_psnr_table.csv) within +-0.3 dB: a change to the bake, a codec, the GPU

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A rendered view of a cooked scene agrees with the CPU reference decode along the same camera
 // rays: for each pixel, the ray through its centre hits the scene (Embree, on the cooked
 // scene's own geometry), the hit's frame and view direction pick the HRDF point, and the C++

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every shader compiles with glslangValidator (STYLE.md 11), with each method defined: no GL
 // context needed, so this runs wherever the tests do. The library's own assembly is what is
 // checked (embedded files, #includes resolved), exactly what a driver receives.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # slf-view as a process, headless: a scene cooked by slf-cook (two methods) renders a
 # screenshot, a side-by-side comparison with slf-render's reference prints each method's image
 # PSNR; bad arguments and bad scenes give the documented exit codes; a missing asset falls back

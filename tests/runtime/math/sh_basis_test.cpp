@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tests of the real SH basis (sh_basis.h) against its defining properties: orthonormality over
 // the sphere, the closed forms of bands 0-3 (as tabulated in Sloan 2008, "Stupid Spherical
 // Harmonics Tricks", Appendix A2, but without the Condon-Shortley sign, as sh_basis.h

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CEOB codec. based on: Miandji et al. 2013, Section 4, Eq. 1 (energy), Eq. 2 (updates) and
 // Eq. 4 (reconstruction); Gurumoorthy et al. 2010 for the derivation of the updates.
 #include "slf/cook/encode/codecs/ceob.h"

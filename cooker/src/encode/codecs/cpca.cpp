@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CPCA codec. based on: Miandji et al. 2013, Section 3 and Eq. 3; power iteration as in
 // Chen et al. 2002, on the Gram matrix of the smaller side for nc < m1*m2 (Miandji et al. 2011).
 #include "slf/cook/encode/codecs/cpca.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // K-SVD codec. based on: Aharon, Elad & Bruckstein 2006, Fig. 2 (the K-SVD iteration);
 // Bryt & Elad 2008 (its use for compression); Rubinstein, Zibulevsky & Elad 2008, Algorithm 3
 // (Batch-OMP with a precomputed Gram matrix and progressive Cholesky) and Section 4 (the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SH codec: a truncated-SVD least-squares fit of the first t real SH basis functions to
 // each HRDF. based on: Sloan et al. 2003; why least squares and why the cutoff: codecs/sh.h.
 #include "slf/cook/encode/codecs/sh.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One plane of a compressed surface light field, as the runtime sees it: cluster ids (the
 // paper's chi), per-cluster dictionaries, and per-HRDF sparse or dense coefficients. The
 // cooker's codecs produce it, the .slf format stores it, and the CPU reference decoders

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One plane (Y, Cb or Cr) of a sampled surface light field: n HRDF matrices of m1 x m2
 // values (the paper's H_i, Section 1), stored contiguously, each row-major (Eq. 3's
 // alpha = xi2 + xi1 * m2).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Levels of detail of an encoded plane (DESIGN.md, "Insights worth using"): coefficients are
 // stored in LOD order (encoded_plane.h), so LOD level l keeps the first ceil(T / 2^l) of
 // every HRDF, T the plane's coefficient budget: its largest per-HRDF coefficient count (t,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a compression method is, in one table: its name, what its per-cluster dictionary holds,
 // how its coefficient indices are stored, whether HRDFs carry an exemplar id, and its CPU
 // reference decoders. Everything in the runtime that depends on the method reads this row

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A baked (uncompressed) surface light field of one object: three linear YCbCr planes over
 // the same n sample points, plus what is needed to evaluate quality (Eq. 5's peak).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Result<T> and Status: how the runtime reports failure on untrusted input without throwing.
 // The .slf reader (slf_reader.h) returns them; a failure carries a located Error whose
 // message names the file, the place in it and the byte offset, e.g.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CPU reference decoders: the ground truth that the GPU shaders are tested against, and what
 // the cooker uses to measure its own reconstructions.
 //

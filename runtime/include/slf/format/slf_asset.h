@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SlfAsset: the in-memory contents of one .slf file, objects -> three planes (Y, Cb, Cr), each
 // an EncodedPlane with the parameters it was cooked with and the metrics measured at cook
 // time. The writer (slf/cook/slf_writer.h) serialises it and the reader (slf_reader.h)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The numbered diagnostics of the .slf reader and of `slf-info --validate` (STYLE 7). An id
 // never changes meaning and is never reused; new kinds of problems get new ids. Each id has a
 // deliberately broken fixture and its expected output in tests/runtime/format/, and a row in

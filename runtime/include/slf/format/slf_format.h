@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The .slf on-disk layout, defined once (docs/format.md is its prose spec). The writer
 // (cooker/src/format/slf_writer.cpp) and the reader (runtime/src/format/slf_reader.cpp) encode
 // and decode every fixed record, bit field and checksum through the functions below; neither

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading .slf files (docs/format.md): a memory-mapped file with zero-copy section views for
 // a streamer, and load_asset() for the whole in-memory SlfAsset.
 //

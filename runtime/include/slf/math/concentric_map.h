@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Angular parameterization shared by the cooker, the runtime and the shaders.
 //
 // based on: Shirley & Chiu 1997, "A Low Distortion Map Between Disk and Square", and the

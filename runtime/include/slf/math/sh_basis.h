@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Real spherical harmonics, orthonormal over the sphere, in the usual (l, m) order: basis
 // function j = l(l+1) + m for band l, -l <= m <= l. Used by the SH codec (Sloan et al. 2003)
 // to fit HRDFs and by the reference decoder and shaders to evaluate them.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The tangent frame in which HRDF directions are expressed. The cooker (when it bakes) and
 // the material shaders (when they decode) must build the same frame from the same vertex
 // data; shaders/ mirrors this file and tests compare the two.

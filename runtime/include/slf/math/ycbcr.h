@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Linear RGB <-> linear YCbCr (ITU-R BT.709 primaries' luma weights, no offsets and no
 // gamma: the planes hold signed linear radiance so that compression error in Y is error in
 // luminance). The paper compresses each plane separately (Section 1).

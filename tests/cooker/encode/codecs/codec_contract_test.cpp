@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The same contract checks on every row of the codec registry (STYLE.md 5): a new codec
 // gets them by being registered.
 #include <cmath>

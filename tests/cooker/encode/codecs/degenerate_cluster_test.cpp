@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every registered codec on the clusters real scenes produce and textbook data never does:
 // emitters (identical, constant HRDFs), black objects and chroma planes under white light
 // (all zeros), rank-1 and repeated HRDFs (fewer distinct HRDFs than k), one-HRDF clusters,

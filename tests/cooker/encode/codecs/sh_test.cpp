@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tests of the SH codec (codecs/sh.h): exact on band-limited data, least-squares optimal,
 // nested in t where the fit has full rank, truncation bounded as documented, parameter
 // checks, byte cost, and the thread-safe fit cache. Reconstructions go through the runtime's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The RawSlf cache (DESIGN.md: the bake's output is cached on disk, keyed by a hash of
 // everything it depends on, so that encoding never re-bakes).
 //

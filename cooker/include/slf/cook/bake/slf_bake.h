@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SLF bake: for every sample point of an object and every one of the m1 x m2 HRDF
 // direction cells, the outgoing radiance averaged over the cell's solid angle, stored as
 // linear YCbCr planes in a RawSlf (DESIGN.md: place -> bake -> RawSlf).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Spatial clustering of HRDFs (the paper, Section 2): K-Means with K-Means++ seeding
 // (Arthur & Vassilvitskii 2007) under the L1 norm ||H_i - H_j||_1, whose centroid update is
 // the element-wise median (k-medians), robust against outlier HRDFs.

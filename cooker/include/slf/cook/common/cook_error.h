@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // How the cooker library's entry points fail (cook_scene, render_scene, evaluate): a kind that
 // the tools map to their exit code (slf/tool/tool.h uses the same numbers), and the parts of
 // the message, so no caller ever classifies an error by matching its text.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Progress and cancellation, one way for all long work of the cooker (bake, cook, render,
 // sweep) and every tool over it: the work reports ProgressInfo through a Progress callback;
 // the callback returns false to cancel, and the work then throws Cancelled, leaving nothing

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A small, fully specified random number generator (xoshiro256**, seeded by splitmix64).
 // std::mt19937 is portable but the standard distributions are not, and the cooker promises
 // byte-identical output for the same seed and build on any thread count; so every random

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cooking a scene: import -> place -> bake (through the RawSlf cache) -> cluster -> encode
 // (through the encoding cache) -> write, the library function behind `slf-cook` (STYLE.md 1:
 // the tool parses arguments and calls this with one settings struct). docs/cook.md describes

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The JSON cook configuration (`slf-cook --config FILE`; docs/cook.md lists every key). One
 // object whose keys mirror the flags, plus per-object overrides:
 //

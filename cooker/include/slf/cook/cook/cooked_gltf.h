@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The cooked scene: a copy of the input glTF whose mesh primitives reference the .slf asset
 // through the vendor extension SLFKIT_surface_light_field (docs/cook.md gives its schema).
 // The extension is listed in extensionsUsed, never in extensionsRequired, so an ordinary

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The codec interface: one small contract that CEOB, CPCA, SH and K-SVD implement, one file
 // pair each under encode/codecs/, registered in codec_registry.cpp.
 //

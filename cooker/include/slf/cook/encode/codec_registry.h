@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The explicit table of codecs (no static self-registration: linkers drop it from static
 // libraries). Adding a method is one file pair under codecs/ and one row in the table.
 #pragma once

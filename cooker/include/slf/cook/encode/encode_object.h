@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Encoding a whole object: the three YCbCr planes, each clustered and encoded with its own
 // parameters (the paper's defaults: t = 32 for Y, 16 for Cb and Cr, k = 16), optionally at
 // half angular resolution for the chroma planes (as video subsamples chroma, Section 1).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Encoding one plane: cluster ids in, EncodedPlane out, parallel over clusters with oneTBB.
 #pragma once
 

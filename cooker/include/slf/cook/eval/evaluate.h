@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The codec evaluation end to end: the library function behind `slf-eval` (STYLE.md 1). It
 // assembles the datasets (the synthetic Figure 4 sphere at each roughness, or HRDFs from a
 // .npy file), runs the rate-distortion sweep on each dataset's Y plane, and optionally encodes

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rate-distortion sweep behind `slf-eval` and docs/results.md: every method at every
 // coefficient count on one plane (the paper's Figure 4 plots the intensity channel, Y),
 // with quality (Eq. 5 and plain PSNR) and storage bytes per row.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pieces of the synthetic Figure 4 scene (synthetic_fig4.h) exposed for testing: the
 // scene description, the glossy BRDF (a Fresnel-coupled diffuse term plus a GGX microfacet
 // specular lobe) and the direct lighting estimators that make_fig4_sphere() runs per sample

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // HRDFs from other tools as NumPy .npy files: float32 or float64, C order, shape
 // n x m1 x m2 (one plane, taken as Y) or n x m1 x m2 x 3 (linear RGB, converted to YCbCr).
 #pragma once

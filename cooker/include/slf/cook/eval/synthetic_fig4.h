@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Physically plausible HRDFs without a baker: the paper's Figure 4 setup. A unit sphere
 // resting on a ground plane (y = -1) shares a glossy material (a near-Lambert diffuse term
 // coupled to a GGX specular layer with Smith masking and Schlick Fresnel) at GGX roughness

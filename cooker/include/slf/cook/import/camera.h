@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pinhole camera every view of a scene shares: the path-traced reference (slf-render), the
 // GL viewer (slf-view) and the editor, so that their images can be compared pixel by pixel.
 // Conventions: right-handed look-at, `up` roughly up, vertical field of view in radians; image

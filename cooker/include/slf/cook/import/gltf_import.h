@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // glTF 2.0 import: a .gltf (with .bin files, images and data: URIs) or a .glb, optionally
 // Draco-compressed, into a world-space Scene (scene.h). docs/import.md lists what is
 // supported, the material and light conventions (extras keys), the caps and the warnings.

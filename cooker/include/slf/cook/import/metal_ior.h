@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Measured complex refractive indices (eta + i k) of gold and silver, one point sample per RGB
 // channel, for conductor materials (scene.h: Conductor).
 //

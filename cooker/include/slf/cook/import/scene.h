@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The imported scene: what the glTF importer (gltf_import.h) hands to sample placement, the
 // bake and the reference renderer. Plain value types, all geometry in world space, every
 // index checked, every float finite, so later stages need no validation of their own.

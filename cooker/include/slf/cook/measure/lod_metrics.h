@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Quality of an encoded object at each level of detail (slf/lod.h): what a streamer shows
 // after reading the first ceil(T / 2^l) coefficient-rank layers of every plane. The cook
 // measures --lod-levels of them and reports them, so an artist sees what each streaming step

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Quality metrics (docs/metrics.md):
 //   psnr_eq5  the paper's Eq. 5: 20 log10(l / sqrt((1/n) sum_i ||H_i - H^_i||_F^2)), l the
 //             peak (brightest light's emitted radiance). Note the Frobenius norm is not

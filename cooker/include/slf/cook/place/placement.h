@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sample placement (DESIGN.md: import -> place -> bake): decides, per object (Scene mesh),
 // where its HRDFs are measured, either as a texel grid in a lightmap UV set or as one HRDF
 // per vertex (Miandji, Kronander & Unger 2013, Sec. 3: "a regular (u, v) grid ... or per

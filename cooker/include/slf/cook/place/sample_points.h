@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sample placement's output (DESIGN.md: import -> place -> bake): where each HRDF of an
 // object is measured. One ObjectSamples per Scene mesh; the bake fills one HRDF per point,
 // in `points` order, so RawSlf index i is points[i].

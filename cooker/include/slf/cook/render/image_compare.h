@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Comparing rendered images: the image-space PSNR of a render against a path-traced reference,
 // the box filter that turns an N x N supersampled render into the pixel integral a path tracer
 // estimates, and side-by-side strips for looking at several renders of one view.

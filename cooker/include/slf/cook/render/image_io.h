@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writing rendered images: linear radiance as PFM or OpenEXR (the ground truth for
 // image-space PSNR), tone-mapped 8-bit sRGB as PNG (for looking at). Every writer goes
 // through a temporary file in the target folder and renames it into place, so a failed write

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The reference renderer behind `slf-render`: a pinhole view of a scene with the bake's own
 // path tracer, so its images are the ground truth for image-space PSNR of decoded SLFs.
 #pragma once

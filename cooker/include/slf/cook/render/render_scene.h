@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A reference view of a glTF scene, end to end: the library function behind `slf-render`
 // (STYLE.md 1), and what the editor's reference view and the reproduction scripts call.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // BSDFs of the path-traced bake, in the local shading frame (z = shading normal, directions
 // unit and pointing away from the surface), and the evaluation of a Scene::Material at a
 // surface point into one of them.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bake's ray-tracing geometry: an Embree 3 scene built from an imported Scene, one
 // triangle geometry per primitive, and ray queries that return interpolated hit data.
 //

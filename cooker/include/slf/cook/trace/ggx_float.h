@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Single-precision GGX functions for the path tracer's per-vertex work: the same quantities as
 // microfacet.h's double-precision functions (ggx_d, smith_lambda / smith_g1 / smith_g2,
 // diffuse_falloff) and the Figure 4 reference sampler (fig4::sample_ggx_vndf, ggx_vndf_pdf),

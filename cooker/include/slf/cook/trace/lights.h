@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Light sampling for next-event estimation, and the densities multiple importance sampling
 // needs when a BSDF-sampled ray hits an emitter.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The microfacet math every part of the cooker shares, in double precision: the GGX
 // (Trowbridge-Reitz) distribution, Smith masking and shadowing, Schlick's Fresnel and the
 // Ashikhmin-Shirley diffuse falloff, in the tangent frame (z = normal). The bake's float

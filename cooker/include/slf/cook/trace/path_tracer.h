@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Unidirectional path tracing with next-event estimation and multiple importance sampling:
 // the estimator behind the SLF bake (outgoing radiance at a sample point) and the reference
 // renderer (radiance along a camera ray).

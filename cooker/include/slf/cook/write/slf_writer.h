@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writing .slf assets (docs/format.md). The layout itself lives in slf/slf_format.h, shared
 // with the runtime's reader; this file only decides what goes where and how it reaches disk.
 //

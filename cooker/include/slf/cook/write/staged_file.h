@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writing output files so that a failure never leaves a half-written or lost file: the bytes
 // go to a temporary file beside the target (same folder, so the rename is atomic; a unique
 // name, so concurrent writers do not collide), are fsync'd, and only commit() renames the

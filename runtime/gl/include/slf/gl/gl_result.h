@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // How the GL runtime reports failure: a value or a message that names what failed and where
 // ("shaders/decode/ceob.glsl:12: error: ...", "scene.slf: object 'Floor': plane Y: 2100
 // dictionary layers exceed GL_MAX_ARRAY_TEXTURE_LAYERS = 2048"). Never throws; a caller that

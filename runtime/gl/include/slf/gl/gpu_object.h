@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One cooked object's surface light field on the GPU, laid out as the shaders decode it
 // (shaders/slf_layout.h, docs/runtime.md): per plane its HRDF info, its coefficients as rank
 // layers (layer j holds the j-th coefficient of every HRDF, so LOD l reads exactly the first

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // An OpenGL 4.5 core context with no window and no display, through EGL: Mesa's surfaceless
 // platform (EGL_MESA_platform_surfaceless) or, failing that, the device platform
 // (EGL_EXT_platform_device: a GPU server with no X). For tests, headless screenshots and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The programs of the SLF material (shaders/slf_material.*), one per method (the method is a
 // compile-time choice of the decode includes), the shared SH normalisation table, and the
 // display pass. Built lazily on first use, in the GL context current at that time; an engine

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Compiling and linking the embedded shaders (shader_library.h) into GL programs. Requires a
 // current OpenGL 4.5 core context on the calling thread. A compile error names the shader
 // file and line ("shaders/decode/ceob.glsl:12: ..."), never a crash.

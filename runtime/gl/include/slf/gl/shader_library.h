@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shaders of shaders/, embedded in the library at build time, and their assembly: a
 // #version line, the caller's #defines, and every #include "path" resolved recursively
 // (relative to shaders/), each included file once (its include guard aside) and each followed

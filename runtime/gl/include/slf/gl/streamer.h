@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Streaming a cooked asset onto the GPU the way engines stream texture mips: a background
 // thread reads the memory-mapped .slf, validates and decodes each object and converts it to
 // the GPU layout (prepare_object); the GL thread, once per frame, creates the objects that are

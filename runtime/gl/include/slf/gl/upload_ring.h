@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A persistently mapped staging ring for streaming uploads, as engines stream: the CPU writes
 // each frame's uploads into one segment of a buffer mapped once (GL_MAP_PERSISTENT_BIT |
 // GL_MAP_COHERENT_BIT) and the GPU copies them into place (glCopyNamedBufferSubData), so an

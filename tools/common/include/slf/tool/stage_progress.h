@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Progress of long stages on stderr, shared by the command-line tools (tool.h). On a terminal one line
 // per stage is redrawn in place (at most 10 times a second): a bar, done/total, elapsed time,
 // an ETA and the item being worked on. Otherwise (logs, CI) plain lines: the start, every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scaffold every slfkit command-line tool shares (STYLE.md 13, after KTX-Software's
 // tools/ktx/command.h): one exit-code type, one way to report an error or a warning, and one
 // cancellation path for Ctrl-C. Progress goes through StageProgress (stage_progress.h); files

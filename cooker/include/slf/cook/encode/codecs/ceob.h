@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Clustered Exemplar Orthogonal Bases (the paper, Section 4; based on Gurumoorthy et al.
 // 2010, "A Method for Compact Image Representation Using Sparse Matrix and Tensor
 // Projections onto Exemplar Orthonormal Bases").

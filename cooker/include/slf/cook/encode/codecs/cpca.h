@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Clustered PCA (the paper, Section 3; Sloan et al. 2003, Miandji et al. 2011): each cluster
 // is the mean HRDF plus k principal directions; an HRDF is stored as its k projections.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // K-SVD: a learned dictionary per cluster with sparse codes, the paper's fourth comparison
 // method. based on: Bryt & Elad 2008 (K-SVD for compression); Aharon, Elad &
 // Bruckstein 2006, "K-SVD: An Algorithm for Designing Overcomplete Dictionaries for Sparse

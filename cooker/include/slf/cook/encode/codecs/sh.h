@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The spherical-harmonics codec. based on: Sloan et al. 2003 (the SH baseline of the paper's
 // Figure 4): every HRDF is the series sum_j c_j Y_j(w) over the first t real SH basis
 // functions (sh_basis.h, j = l(l+1) + m), one global analytic basis with no dictionary and no

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A cooked glTF scene as the viewer and the editor show it: its geometry (imported with the
 // importer the bake used, so triangles, normals and tangents are exactly the bake's), the
 // .slf asset its SLFKIT_surface_light_field extension references, and which asset object and

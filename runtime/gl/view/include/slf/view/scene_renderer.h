@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Draws a cooked scene with its surface light fields: each primitive of an object that is on
 // the GPU with the SLF material of the asset's method, every other one with its glTF material
 // (the fallback), into a linear-radiance framebuffer. What slf-view and the editor's views draw;
