@@ -41,11 +41,11 @@ install(TARGETS ${_slf_tools} EXPORT slfkit-tools RUNTIME DESTINATION ${CMAKE_IN
 install(EXPORT slfkit-tools NAMESPACE slfkit:: FILE slfkit-tools-targets.cmake DESTINATION ${SLFKIT_CMAKE_DIR})
 
 # ---- the package: config, version (0.x: a minor version may break, so SameMinorVersion) ----
-configure_package_config_file(cmake/package/slfkitConfig.cmake.in ${PROJECT_BINARY_DIR}/package/slfkitConfig.cmake
+configure_package_config_file(cmake/package/slfkitConfig.cmake.in ${PROJECT_BINARY_DIR}/package-config/slfkitConfig.cmake
   INSTALL_DESTINATION ${SLFKIT_CMAKE_DIR} PATH_VARS SLFKIT_SHADER_DIR)
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/package/slfkitConfigVersion.cmake
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/package-config/slfkitConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/package/slfkitConfig.cmake ${PROJECT_BINARY_DIR}/package/slfkitConfigVersion.cmake
+install(FILES ${PROJECT_BINARY_DIR}/package-config/slfkitConfig.cmake ${PROJECT_BINARY_DIR}/package-config/slfkitConfigVersion.cmake
         cmake/slfkitSystemLibraries.cmake cmake/SlfCookAssets.cmake
         DESTINATION ${SLFKIT_CMAKE_DIR})
 
@@ -65,8 +65,8 @@ endif()
 # anywhere (cmake --install --prefix, a .deb, an SDK unpacked in a project) works as it is.
 file(RELATIVE_PATH SLFKIT_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
 foreach(pc slfkit-runtime slfkit-runtime-gl)
-  configure_file(cmake/package/${pc}.pc.in ${PROJECT_BINARY_DIR}/package/${pc}.pc @ONLY)
-  install(FILES ${PROJECT_BINARY_DIR}/package/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  configure_file(cmake/package/${pc}.pc.in ${PROJECT_BINARY_DIR}/package-config/${pc}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/package-config/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endforeach()
 
 # ---- licence and docs ----
