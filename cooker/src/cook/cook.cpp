@@ -7,6 +7,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "encoding_cache.h"
@@ -228,6 +229,23 @@ private:
       w.settings = object_settings(s_, placed[o].name);
       w.samples = std::move(placed[o]);
       work_.push_back(std::move(w));
+    }
+    // A scene with nothing left to bake (every triangle dropped or degenerate) is an error, not
+    // an empty asset written over the previous one with exit 0.
+    std::size_t samples = 0;
+    for (const ObjectWork& w : work_) samples += w.samples.points.size();
+    double area = 0.0; // vertex placement samples the vertices even of zero-area triangles
+    for (const Mesh& m : scene_.meshes)
+      for (const Primitive& p : m.primitives)
+        for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3)
+          area += glm::length(glm::cross(p.positions[p.indices[i + 1]] - p.positions[p.indices[i]],
+                                         p.positions[p.indices[i + 2]] - p.positions[p.indices[i]]));
+    if (samples == 0 || !(area > 0.0)) {
+      const ImportStats& st = scene_.stats;
+      throw CookError(CookErrorKind::invalid_input, scene_file_, "",
+                      fmt::format("nothing to cook: no triangle with an area ({} triangles imported, {} dropped for NaN "
+                                  "or Inf positions, {} primitives skipped)",
+                                  st.triangles, st.dropped_nonfinite_triangles, st.skipped_primitives));
     }
     report_.place_seconds = seconds_since(t0);
     step("place", "", 1, 1);
