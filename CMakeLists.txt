@@ -6,6 +6,8 @@ project(slfkit VERSION 0.1.0 LANGUAGES CXX)
 option(SLF_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SLF_BUILD_BENCH "Build the benchmarks" ON)
 option(SLF_WERROR "Treat warnings as errors" OFF)
+set(SLF_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (scripts/test-sanitize)")
+option(SLF_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -18,6 +20,13 @@ include(slf_target)
 # Shared libraries (-DBUILD_SHARED_LIBS=ON): every library follows it; the static pieces linked
 # into them are position independent, inline functions stay hidden, and the installed tools
 # find the libraries next to them.
+# A sanitizer build (docs/reliability.md): every target of ours, tests included, instrumented;
+# undefined behaviour aborts rather than printing and going on, so a test fails on it.
+if(SLF_SANITIZE)
+  add_compile_options(-fsanitize=${SLF_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=${SLF_SANITIZE})
+endif()
+
 if(BUILD_SHARED_LIBS)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
   set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)

@@ -63,6 +63,7 @@ set_tests_properties(slf_eval_cli PROPERTIES LABELS cli)
 add_test(NAME quality.sweep COMMAND slf_cooker_tests --gtest_also_run_disabled_tests --gtest_filter=QualityPin.*)
 set_tests_properties(quality.sweep PROPERTIES LABELS quality TIMEOUT 300)
 
+# libFuzzer targets: only in a clang build with SLF_FUZZ (scripts/test-sanitize).
 add_subdirectory(fuzz)
 
 # The installed package: cmake --install into a temporary prefix, then tests/consumer built
@@ -71,5 +72,5 @@ if(CMAKE_GENERATOR MATCHES "Ninja")
   add_test(NAME package.consumer COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
     -DNINJA=${CMAKE_MAKE_PROGRAM} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/consumer_test.cmake)
-  set_tests_properties(package.consumer PROPERTIES LABELS cli TIMEOUT 600)
+  set_tests_properties(package.consumer PROPERTIES LABELS "cli;package" TIMEOUT 600)
 endif()

@@ -148,6 +148,10 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
   } catch (const json::parse_error& e) {
     // nlohmann's message carries the line and column.
     throw CookError(CookErrorKind::invalid_arguments, file.string(), fmt::format("byte {}", e.byte), "invalid JSON: " + std::string(e.what()));
+  } catch (const json::exception& e) {
+    // Not a parse_error: a number out of double's range ("1e999") is out_of_range (found by
+    // fuzz.cook_config_fuzz; it escaped as an internal error).
+    throw CookError(CookErrorKind::invalid_arguments, file.string(), "", "invalid JSON: " + std::string(e.what()));
   }
   Reader r(doc, "", file);
   s.config_file = file;

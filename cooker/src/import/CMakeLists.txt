@@ -30,7 +30,10 @@ target_include_directories(slf_import PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(slf_import PROPERTIES EXPORT_NAME import)
 target_include_directories(slf_import SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIRS})
-target_link_libraries(slf_import PUBLIC slfkit::runtime PRIVATE PkgConfig::slf_draco PkgConfig::slf_stb nlohmann_json::nlohmann_json fmt::fmt)
+# libstb before libdraco: Debian's libdraco.so.7 also exports a (different, older) copy of
+# stb_image's stbi_* functions, and the first library on the link line is the one the dynamic
+# linker binds them to.
+target_link_libraries(slf_import PUBLIC slfkit::runtime PRIVATE PkgConfig::slf_stb PkgConfig::slf_draco nlohmann_json::nlohmann_json fmt::fmt)
 slf_target_defaults(slf_import)
 target_link_libraries(slf_cooker PUBLIC slf_import)
 # Third-party implementation code: its warnings are not ours to fix.

@@ -10,6 +10,8 @@
 #include <cstring>
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <stb_image.h>
@@ -86,6 +88,70 @@ int as_int_size(std::span<const unsigned char> bytes) {
   return static_cast<int>(bytes.size());
 }
 
+// Every PNG chunk inside the file, and the image data inflating to no more than the image its
+// IHDR declares. stb_image trusts both: it grows its IDAT buffer to a chunk's declared length
+// before reading it (a 300-byte file declaring a 1.2 GB chunk allocates 1.2 GB; found by
+// fuzz.image_decode_fuzz), and it inflates the image data into a buffer that grows without
+// bound (a deflate bomb expands 1032:1). Here the data is inflated once into a buffer of the
+// declared size, with stb_image's own inflater, which fails when the output does not fit.
+void check_png_structure(std::span<const unsigned char> b, std::uint64_t w, std::uint64_t h) {
+  std::size_t at = 8;
+  std::vector<unsigned char> idat;
+  int bit_depth = 0, color_type = -1, interlace = 0;
+  bool ended = false;
+  while (!ended) {
+    if (at + 12 > b.size()) throw std::runtime_error(fmt::format("PNG: truncated at byte {} (no IEND chunk)", at));
+    const std::uint64_t length = be(b, at, 4);
+    const std::string type(reinterpret_cast<const char*>(b.data() + at + 4), 4);
+    if (length > b.size() - at - 12)
+      throw std::runtime_error(
+          fmt::format("PNG: chunk '{}' at byte {} declares {} bytes but the file has {} left", type, at, length, b.size() - at - 12));
+    const unsigned char* data = b.data() + at + 8;
+    if (type == "IHDR" && length >= 13) {
+      bit_depth = data[8];
+      color_type = data[9];
+      interlace = data[12];
+    } else if (type == "IDAT") {
+      idat.insert(idat.end(), data, data + length);
+    } else if (type == "IEND") {
+      ended = true;
+    }
+    at += 12 + static_cast<std::size_t>(length);
+  }
+  int channels = 0;
+  switch (color_type) {
+  case 0: case 3: channels = 1; break;
+  case 2: channels = 3; break;
+  case 4: channels = 2; break;
+  case 6: channels = 4; break;
+  default: throw std::runtime_error(fmt::format("PNG: colour type {} is not one of 0, 2, 3, 4, 6", color_type));
+  }
+  if (bit_depth != 1 && bit_depth != 2 && bit_depth != 4 && bit_depth != 8 && bit_depth != 16)
+    throw std::runtime_error(fmt::format("PNG: bit depth {} is not 1, 2, 4, 8 or 16", bit_depth));
+  // Filtered scanlines: one filter byte per row; Adam7 stores seven reduced images.
+  const std::uint64_t bits = static_cast<std::uint64_t>(channels) * static_cast<std::uint64_t>(bit_depth);
+  const auto scanlines = [&](std::uint64_t pw, std::uint64_t ph) { return pw == 0 || ph == 0 ? 0 : ph * (1 + (pw * bits + 7) / 8); };
+  std::uint64_t raw = 0;
+  if (interlace == 0) {
+    raw = scanlines(w, h);
+  } else {
+    static constexpr int x0[7] = {0, 4, 0, 2, 0, 1, 0}, y0[7] = {0, 0, 4, 0, 2, 0, 1};
+    static constexpr int dx[7] = {8, 8, 4, 4, 2, 2, 1}, dy[7] = {8, 8, 8, 4, 4, 2, 2};
+    for (int p = 0; p < 7; ++p)
+      raw += scanlines((w + static_cast<std::uint64_t>(dx[p] - x0[p] - 1)) / static_cast<std::uint64_t>(dx[p]),
+                       (h + static_cast<std::uint64_t>(dy[p] - y0[p] - 1)) / static_cast<std::uint64_t>(dy[p]));
+  }
+  if (idat.empty()) throw std::runtime_error("PNG: no IDAT chunk");
+  if (raw > 0x7FFFFFFF || idat.size() > 0x7FFFFFFF) throw std::runtime_error("PNG: image data over 2 GiB");
+  std::vector<char> inflated(static_cast<std::size_t>(raw));
+  const int n = stbi_zlib_decode_buffer(inflated.data(), static_cast<int>(raw), reinterpret_cast<const char*>(idat.data()),
+                                        static_cast<int>(idat.size()));
+  if (n < 0)
+    throw std::runtime_error(fmt::format("PNG: the image data does not inflate to the {}x{} image the header declares "
+                                         "({} bytes of scanlines): corrupt, or larger than declared",
+                                         w, h, raw));
+}
+
 } // namespace
 
 void decode_texture(std::span<const unsigned char> bytes, const ImageLimits& limits, Image& out) {
@@ -98,6 +164,7 @@ void decode_texture(std::span<const unsigned char> bytes, const ImageLimits& lim
   if (!header_size(bytes, png, hw, hh))
     throw std::runtime_error(fmt::format("no {} found", png ? "PNG IHDR chunk" : "JPEG start-of-frame segment"));
   check_size(hw, hh, limits);
+  if (png) check_png_structure(bytes, hw, hh);
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(bytes.data(), size, &w, &h, &channels))
     throw std::runtime_error(fmt::format("unreadable {} header: {}", png ? "PNG" : "JPEG", stbi_failure_reason()));

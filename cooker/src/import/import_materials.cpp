@@ -99,7 +99,10 @@ Material Importer::material(std::size_t i) {
   else fail(fmt::format("alphaMode '{}' is not OPAQUE, MASK or BLEND", m.alphaMode));
   out.alpha_cutoff = in_range(m.alphaCutoff, 0.0, 1e30, "alphaCutoff");
 
-  for (const auto& [name, ext] : m.extensions) {
+  for (const auto& entry : m.extensions) {
+    // Not a structured binding: clang 14 (the sanitizer build) cannot capture one in a lambda.
+    const std::string& name = entry.first;
+    const tinygltf::Value& ext = entry.second;
     in_context(name, [&] {
       if (!ext.IsObject()) fail("the extension is not an object");
       if (name == "KHR_materials_emissive_strength") {

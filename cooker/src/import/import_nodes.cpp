@@ -57,7 +57,9 @@ void Importer::traverse() {
   for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, glm::dmat4(1.0));
   std::size_t instances = 0;
   while (!stack.empty()) {
-    const auto [index, parent] = stack.back();
+    // Not a structured binding: clang 14 (the sanitizer build) cannot capture one in a lambda.
+    const int index = stack.back().first;
+    const glm::dmat4 parent = stack.back().second;
     stack.pop_back();
     if (index < 0 || static_cast<std::size_t>(index) >= model_.nodes.size())
       fail(fmt::format("node {} out of range ({} nodes)", index, model_.nodes.size()));

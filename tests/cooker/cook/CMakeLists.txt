@@ -20,4 +20,4 @@ set_tests_properties(cooker.bad_inputs PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME cooker.cook_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cook_faults_test.sh
   $<TARGET_FILE:slf-cook> $<TARGET_FILE:slf-info> ${PROJECT_SOURCE_DIR}/content/cornell_metals/cornell_metals.gltf
   ${CMAKE_CURRENT_BINARY_DIR}/cook_faults)
-set_tests_properties(cooker.cook_faults PROPERTIES LABELS cli TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(cooker.cook_faults PROPERTIES LABELS cli TIMEOUT 600)

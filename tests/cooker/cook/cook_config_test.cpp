@@ -115,6 +115,12 @@ TEST(CookConfig, MistakesNameTheFileAndTheKey) {
   }
   const CookError bad = error_of("{\"clusters\": 4,\n,}");
   EXPECT_NE(bad.what_only().find("line 2"), std::string::npos) << bad.what();
+  // Found by fuzz.cook_config_fuzz (tests/fuzz/regressions/cook_config_fuzz): a number beyond
+  // double's range is nlohmann's out_of_range, not a parse_error, and escaped the reader.
+  const CookError huge = error_of(R"({"error": 7777777e7777777777})");
+  EXPECT_EQ(huge.kind(), CookErrorKind::invalid_arguments);
+  EXPECT_EQ(huge.file(), "/cfg/cook.json");
+  EXPECT_NE(huge.what_only().find("invalid JSON"), std::string::npos) << huge.what();
 }
 
 TEST(CookConfig, AngularParsesOnlyWellFormedSizes) {

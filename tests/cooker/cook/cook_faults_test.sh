@@ -13,6 +13,8 @@
 #    or the new ones, complete and valid, never a mix or a torn file.
 # 3. Corrupted cache entries (truncated, a flipped byte, emptied): a cook detects each as a miss,
 #    rebuilds it, succeeds, and writes the bytes a cache-free cook writes.
+# 4. A full disk, simulated by a file-size limit (ulimit -f): exit 3 naming the file, the
+#    previous asset unchanged, no temporary left.
 # Prints the counts it ran (for the docs' figures). Needs bash, cmp, sha256sum, sed, od.
 set -euo pipefail
 cook=$1 info=$2 scene=$3 work=$4 rounds=${5:-3} kills=${6:-12}
@@ -131,4 +133,14 @@ for damage in truncate flip empty; do
 done
 
 temps=$(find "$out" "$cache" -name '*.tmp-*' | wc -l)
+# ---- 4. a full disk: the file-size limit stops the write part-way, as a full disk would ----
+full_before=$(sha256sum <"$out/a.slf")
+cp "$work/scenes/b.gltf" "$work/scenes/kill/a.gltf"
+rc=0
+(ulimit -f 2; exec "$cook" "$work/scenes/kill/a.gltf" -o "$out" "${opts[@]}") >/dev/null 2>"$work/full.err" || rc=$?
+[ "$rc" -eq 3 ] || fail "a cook past the file-size limit exited $rc, expected 3 (I/O): $(cat "$work/full.err")"
+grep -q "a.slf.*File too large" "$work/full.err" || fail "the full-disk message does not name the file: $(cat "$work/full.err")"
+[ "$(sha256sum <"$out/a.slf")" = "$full_before" ] || fail "a cook past the file-size limit changed the previous asset"
+[ -z "$(find "$out" -name '*.tmp-*')" ] || fail "a cook past the file-size limit left a temporary behind"
+
 echo "cook_faults_test: passed: $concurrent concurrent cooks in $rounds rounds, $kills kills ($interrupted interrupted, $finished finished first; cook ${span_ms} ms), $corrupted corrupted cache entries; $temps temporaries left by killed cooks (never read)"

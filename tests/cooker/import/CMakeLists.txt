@@ -8,4 +8,5 @@ target_sources(slf_cooker_tests PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/camera_test.cpp
 )
 target_compile_definitions(slf_cooker_tests PRIVATE
-  SLF_GLTF_SAMPLES="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples")
+  SLF_GLTF_SAMPLES="${PROJECT_SOURCE_DIR}/tests/data/gltf-samples"
+  SLF_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/tests/fuzz/regressions")

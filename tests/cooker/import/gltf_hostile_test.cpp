@@ -164,6 +164,24 @@ TEST_F(GltfHostile, HugeImageDimensions) {
   expect_import_error(b.write(dir_), {"scene.gltf: image 0 'huge.png'", "dimensions 100000x100000 exceed the limits"});
 }
 
+// Found by fuzz.image_decode_fuzz (tests/fuzz/regressions/image_decode_fuzz): stb_image would
+// allocate what a PNG chunk declares (1.2 GB from 319 bytes) and inflate image data without
+// bound (the bomb: a 16x16 image whose data inflates to 64 MiB). Both are refused before
+// stb_image decodes, in the normal build too, where the fuzzers do not run.
+TEST_F(GltfHostile, PngChunksAndImageDataStayWithinTheFileAndTheHeader) {
+  const fs::path regressions = fs::path(SLF_FUZZ_REGRESSIONS) / "image_decode_fuzz";
+  for (const auto& [file, message] : std::vector<std::pair<const char*, const char*>>{
+           {"png_chunk_declares_1_2_GB", "but the file has"},
+           {"png_deflate_bomb_64_MiB", "does not inflate to the 16x16 image the header declares"}}) {
+    SCOPED_TRACE(file);
+    GltfBuilder b;
+    b.mesh_node({{"attributes", {{"POSITION", b.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3)}}}});
+    b.doc["images"] = {{{"uri", "image.png"}}};
+    fs::copy_file(regressions / file, dir_ / "image.png", fs::copy_options::overwrite_existing);
+    expect_import_error(b.write(dir_), {"image 0 'image.png'", message});
+  }
+}
+
 TEST_F(GltfHostile, ImageFormatsOtherThanPngOrJpeg) {
   GltfBuilder b;
   b.mesh_node({{"attributes", {{"POSITION", b.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3)}}}});

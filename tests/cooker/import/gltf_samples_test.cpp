@@ -149,10 +149,11 @@ TEST(GltfSamples, BoxVariantsHaveTheSameGeometry) {
   const Geometry plain = geometry(import_gltf(samples_dir() / "Box/glTF/Box.gltf"));
   ASSERT_EQ(plain.triangles.size(), 12u);
   // Draco quantizes positions (Box: 11 bits over a unit cube, i.e. ~5e-4); exact elsewhere.
-  for (const auto& [file, tol] : std::vector<std::pair<const char*, float>>{{"Box/glTF-Binary/Box.glb", 0.0f},
+  for (const auto& [file, tolerance] : std::vector<std::pair<const char*, float>>{{"Box/glTF-Binary/Box.glb", 0.0f},
                                                                            {"Box/glTF-Embedded/Box.gltf", 0.0f},
                                                                            {"Box/glTF-Draco/Box.gltf", 2e-3f},
                                                                            {"BoxDracoGLB/glTF-Binary-Draco/Box_Draco.glb", 2e-3f}}) {
+    const float tol = tolerance; // captured below: clang 14 cannot capture a structured binding
     SCOPED_TRACE(file);
     const Geometry g = geometry(import_gltf(samples_dir() / file));
     ASSERT_EQ(g.triangles.size(), plain.triangles.size());

@@ -26,7 +26,8 @@ int fail(std::string_view tool, ExitCode code, std::string_view what);
 void warn(std::string_view tool, std::string_view what);
 
 // Installs handlers for SIGINT and SIGTERM that only set a flag (async-signal-safe); long work
-// polls cancel_requested() from its Progress callback and stops cleanly. Idempotent.
+// polls cancel_requested() from its Progress callback and stops cleanly. Also ignores SIGXFSZ,
+// so a file-size limit fails the write (an I/O error) instead of killing the tool. Idempotent.
 void install_cancel_handler();
 bool cancel_requested();
 
