@@ -137,6 +137,33 @@ scene_case(missing_buffer 1 "missing.bin" "${text}")
 gltf(text "{\"byteLength\":36,\"uri\":\"data:application/octet-stream;base64,AAAA\"}")
 scene_case(data_uri_shorter_than_declared 1 "[Bb]uffer" "${text}")
 
+# ---- Draco streams that lie about their size (the Box sample's Draco variant) ----
+set(draco "${SOURCE_DIR}/tests/data/gltf-samples/Box/glTF-Draco")
+file(READ "${draco}/Box.gltf" box)
+function(draco_case name gltf_text bin_bytes code regex)
+  file(WRITE "${WORK_DIR}/${name}/scene.gltf" "${gltf_text}")
+  file(READ "${draco}/Box.bin" bin HEX)
+  math(EXPR hex_chars "${bin_bytes} * 2")
+  string(SUBSTRING "${bin}" 0 ${hex_chars} bin)
+  string(REGEX REPLACE "([0-9a-f][0-9a-f])" "\\\\x\\1" bin "${bin}")
+  write_bytes("${WORK_DIR}/${name}/Box.bin" "${bin}")
+  cook_case(${name} ${code} "${regex}" scene.gltf)
+  set(cases ${cases} PARENT_SCOPE)
+endfunction()
+string(REPLACE "\"byteLength\": 118" "\"byteLength\": 4000" text "${box}")
+draco_case(draco_view_past_its_buffer "${text}" 120 1 "bufferView 0: byteOffset 0 \\+ byteLength 4000 exceeds buffer 0")
+string(REPLACE "\"byteLength\": 118" "\"byteLength\": 40" text "${box}")
+draco_case(draco_stream_cut_short "${text}" 120 1 "Draco decode failed")
+draco_case(draco_buffer_file_shorter "${box}" 60 1 "Box.bin.*but got 60")
+
+# A data URI bomb: a buffer of 70 MB of base64 in the JSON, over the 64 MiB JSON cap.
+string(REPEAT "AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA" 16 block)
+string(REPEAT "${block}" 46000 bomb)
+gltf(text "{\"byteLength\":52992000,\"uri\":\"data:application/octet-stream;base64,${bomb}\"}")
+unset(bomb)
+scene_case(data_uri_bomb 1 "over the cap max_json_bytes" "${text}")
+unset(text)
+
 # ---- hostile URIs ----
 file(WRITE "${WORK_DIR}/secret.bin" "outside the scene folder: never read")
 foreach(uri_case "absolute;/etc/hostname" "dotdot;../secret.bin" "percent;%2e%2e/secret.bin"
