@@ -49,6 +49,7 @@ foreach(stage import place trace bake write pipeline render cook)
   add_subdirectory(cooker/${stage})
 endforeach()
 add_subdirectory(cmake)
+add_subdirectory(content)
 gtest_discover_tests(slf_runtime_tests TEST_PREFIX "runtime." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(slf_cooker_tests TEST_PREFIX "cooker." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

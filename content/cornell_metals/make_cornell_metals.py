@@ -7,111 +7,21 @@ Miandji et al. 2013: a gold sphere, a glossy silver box, a glossy dielectric sph
 perfect-specular silver ring that casts caustics, lit by an emissive ceiling quad and a small
 spherical point light. See content/README.md.
 
-Standard library only (struct, json, math). The output is deterministic: the same script gives
-byte-identical files. The build never runs this script; the generated files are committed.
+Standard library only (struct, json, math). The output is deterministic: the same script givesbyte-identical files. The build never runs this script; the generated files are committed.
+Geometry and the glTF writer are content/gltf_gen.py, shared with the other scenes.
 
 Usage: python3 make_cornell_metals.py [output_folder]   (default: this script's folder)
 """
 
-import json
 import math
 import os
-import struct
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from gltf_gen import (Writer, add_quads, box, new_geom, pbr, quad_down, quat_y, r6, sphere,  # noqa: E402
+                      torus, write)
+
 NAME = "cornell_metals"
-
-# Lightmap (TEXCOORD_1) gutter around and between charts, in UV units: two texels at 64x64,
-# matching the placement's default of two dilation rings.
-GUTTER = 2.0 / 64.0
-
-
-# ---------------------------------------------------------------------------------------------
-# Small vector helpers
-
-
-def sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def add(a, b):
-    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
-
-
-def scale(a, s):
-    return (a[0] * s, a[1] * s, a[2] * s)
-
-
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def normalize(a):
-    n = math.sqrt(dot(a, a))
-    return (a[0] / n, a[1] / n, a[2] / n)
-
-
-def r6(x):
-    """Rounds to 6 decimals so that the JSON and the binary do not depend on float noise."""
-    v = round(x, 6)
-    return 0.0 if v == 0.0 else v
-
-
-# ---------------------------------------------------------------------------------------------
-# Geometry. Every builder returns a dict of lists: pos, nrm, uv0, uv1 (per vertex) and tri
-# (index triples, counter-clockwise seen from the side the normals point to).
-
-
-def new_geom():
-    return {"pos": [], "nrm": [], "uv0": [], "uv1": [], "tri": []}
-
-
-def pack_rects(sizes, gutter=GUTTER):
-    """Shelf-packs rectangles (w, h) in metres into [0, 1]^2 at one common scale (uniform
-    texel density), with `gutter` around and between them. Returns [(x0, y0, s)] per rect:
-    the chart's UV origin and UV units per metre."""
-
-    def place(s):
-        out, x, y, row_h = [], gutter, gutter, 0.0
-        for w, h in sizes:
-            w, h = w * s, h * s
-            if x + w + gutter > 1.0 + 1e-12:  # new shelf
-                x, y, row_h = gutter, y + row_h + gutter, 0.0
-            if x + w + gutter > 1.0 + 1e-12 or y + h + gutter > 1.0 + 1e-12:
-                return None
-            out.append((x, y, s))
-            x += w + gutter
-            row_h = max(row_h, h)
-        return out
-
-    lo, hi = 0.0, 1.0 / max(max(w, h) for w, h in sizes)
-    for _ in range(60):  # bisection on the scale
-        mid = 0.5 * (lo + hi)
-        if place(mid) is None:
-            hi = mid
-        else:
-            lo = mid
-    return place(lo)
-
-
-def add_quads(g, quads):
-    """quads: list of (corner, edge_u, edge_v) with the normal cross(edge_u, edge_v). Each quad is
-    its own lightmap chart (packed at a common scale); TEXCOORD_0 spans [0, 1] per quad."""
-    sizes = [(math.sqrt(dot(eu, eu)), math.sqrt(dot(ev, ev))) for _, eu, ev in quads]
-    charts = pack_rects(sizes)
-    for (c, eu, ev), (w, h), (x0, y0, s) in zip(quads, sizes, charts):
-        n = normalize(cross(eu, ev))
-        base = len(g["pos"])
-        for a, b in ((0, 0), (1, 0), (1, 1), (0, 1)):
-            g["pos"].append(add(c, add(scale(eu, a), scale(ev, b))))
-            g["nrm"].append(n)
-            g["uv0"].append((a, 1 - b))  # glTF UV origin is the image's top-left
-            g["uv1"].append((x0 + a * w * s, y0 + b * h * s))
-        g["tri"] += [(base, base + 1, base + 2), (base, base + 2, base + 3)]
 
 
 def room():
@@ -138,203 +48,6 @@ def room():
 
     return take(0, 3), take(3, 1), take(4, 1)
 
-
-def box(sx, sy, sz):
-    """Axis-aligned box centred at the origin, 24 vertices, flat normals, six lightmap charts."""
-    hx, hy, hz = sx / 2, sy / 2, sz / 2
-    quads = [
-        ((-hx, -hy, hz), (sx, 0, 0), (0, sy, 0)),     # +Z
-        ((hx, -hy, -hz), (-sx, 0, 0), (0, sy, 0)),    # -Z
-        ((hx, -hy, hz), (0, 0, -sz), (0, sy, 0)),     # +X
-        ((-hx, -hy, -hz), (0, 0, sz), (0, sy, 0)),    # -X
-        ((-hx, hy, hz), (sx, 0, 0), (0, 0, -sz)),     # +Y
-        ((-hx, -hy, -hz), (sx, 0, 0), (0, 0, sz)),    # -Y
-    ]
-    g = new_geom()
-    add_quads(g, quads)
-    return g
-
-
-def quad_down(sx, sz):
-    """A horizontal quad centred at the origin facing -Y (the ceiling light)."""
-    g = new_geom()
-    add_quads(g, [((-sx / 2, 0, -sz / 2), (sx, 0, 0), (0, 0, sz))])
-    return g
-
-
-def inset(u, v):
-    """Maps [0, 1]^2 into the single-chart lightmap [GUTTER, 1 - GUTTER]^2."""
-    k = 1.0 - 2.0 * GUTTER
-    return (GUTTER + k * u, GUTTER + k * v)
-
-
-def sphere(radius, seg, rings):
-    """UV sphere, smooth normals. TEXCOORD_0: latitude-longitude (u = longitude, v = polar
-    angle / pi). TEXCOORD_1: the same chart in Lambert's cylindrical equal-area projection
-    (v = (1 - cos theta) / 2) so texels cover equal surface areas, inset by the gutter. Each
-    pole triangle has its own pole vertex (at the middle of its segment), so no two triangles
-    overlap in either UV set; the seam at longitude 0 duplicates its vertices."""
-    g = new_geom()
-
-    def vert(theta, phi, u):
-        st, ct = math.sin(theta), math.cos(theta)
-        n = (st * math.sin(phi), ct, st * math.cos(phi))
-        g["pos"].append(scale(n, radius))
-        g["nrm"].append(n)
-        g["uv0"].append((u, theta / math.pi))
-        g["uv1"].append(inset(u, (1.0 - ct) / 2.0))
-        return len(g["pos"]) - 1
-
-    ring_index = []  # ring r = 1 .. rings-1, seg+1 vertices each
-    for r in range(1, rings):
-        theta = math.pi * r / rings
-        ring_index.append([vert(theta, 2 * math.pi * i / seg, i / seg) for i in range(seg + 1)])
-    top = [vert(0.0, 2 * math.pi * (i + 0.5) / seg, (i + 0.5) / seg) for i in range(seg)]
-    bottom = [vert(math.pi, 2 * math.pi * (i + 0.5) / seg, (i + 0.5) / seg) for i in range(seg)]
-
-    for i in range(seg):
-        a, b = ring_index[0][i], ring_index[0][i + 1]
-        g["tri"].append((top[i], a, b))
-        for r in range(rings - 2):
-            a, b = ring_index[r][i], ring_index[r][i + 1]
-            c, d = ring_index[r + 1][i], ring_index[r + 1][i + 1]
-            g["tri"] += [(a, c, d), (a, d, b)]
-        a, b = ring_index[-1][i], ring_index[-1][i + 1]
-        g["tri"].append((bottom[i], b, a))
-    return g
-
-
-def torus(major, minor, seg, sides, height=None):
-    """Torus around +Y, smooth normals; the tube's cross-section is an ellipse with radius
-    `minor` across and `height` / 2 (default `minor`) along Y, so a tall tube makes a bangle
-    whose inner wall focuses light like a cylinder. TEXCOORD_0: u around the major circle, v
-    around the tube. TEXCOORD_1: the same chart with v proportional to the surface area swept
-    so far (for a circular tube (R phi + a sin phi) / (2 pi R), phi = 0 at the outer equator;
-    integrated numerically for an elliptical one), inset by the gutter."""
-    b = minor if height is None else height / 2.0
-
-    def swept(phi, steps=256):  # integral of (R + a cos t) * |d(a cos t, b sin t)/dt| dt
-        h, acc = phi / steps, 0.0
-        for k in range(steps):
-            t = (k + 0.5) * h
-            acc += (major + minor * math.cos(t)) * math.hypot(minor * math.sin(t), b * math.cos(t)) * h
-        return acc
-
-    total = swept(2 * math.pi)
-    g = new_geom()
-    idx = []
-    for j in range(sides + 1):
-        phi = 2 * math.pi * j / sides
-        cp, sp = math.cos(phi), math.sin(phi)
-        v_area = 0.0 if j == 0 else 1.0 if j == sides else swept(phi) / total
-        row = []
-        for i in range(seg + 1):
-            th = 2 * math.pi * i / seg
-            ct, st = math.cos(th), math.sin(th)
-            n = normalize((b * cp * st, minor * sp, b * cp * ct))
-            p = ((major + minor * cp) * st, b * sp, (major + minor * cp) * ct)
-            g["pos"].append(p)
-            g["nrm"].append(n)
-            g["uv0"].append((i / seg, j / sides))
-            g["uv1"].append(inset(i / seg, v_area))
-            row.append(len(g["pos"]) - 1)
-        idx.append(row)
-    for j in range(sides):
-        for i in range(seg):
-            a, b = idx[j][i], idx[j][i + 1]
-            c, d = idx[j + 1][i], idx[j + 1][i + 1]
-            g["tri"] += [(a, b, d), (a, d, c)]
-    return g
-
-
-def check(g, name):
-    """Self-checks: every triangle's winding agrees with its vertex normals, UVs lie in [0, 1],
-    TEXCOORD_1 triangles have positive area with one orientation (a flipped triangle would be
-    a fold, i.e. an overlap) and their total area is below 1."""
-    area1 = 0.0
-    sign = None
-    for t in g["tri"]:
-        p0, p1, p2 = (g["pos"][i] for i in t)
-        gn = cross(sub(p1, p0), sub(p2, p0))
-        sn = add(add(g["nrm"][t[0]], g["nrm"][t[1]]), g["nrm"][t[2]])
-        assert dot(gn, sn) > 0, f"{name}: triangle {t} winds against its normals"
-        (u0, v0), (u1, v1), (u2, v2) = (g["uv1"][i] for i in t)
-        a = 0.5 * ((u1 - u0) * (v2 - v0) - (u2 - u0) * (v1 - v0))
-        assert abs(a) > 1e-9, f"{name}: degenerate TEXCOORD_1 triangle {t}"
-        s = a > 0
-        assert sign is None or s == sign, f"{name}: TEXCOORD_1 triangle {t} is folded over"
-        sign = s
-        area1 += abs(a)
-    for key in ("uv0", "uv1"):
-        for u, v in g[key]:
-            assert 0.0 <= u <= 1.0 and 0.0 <= v <= 1.0, f"{name}: {key} ({u}, {v}) outside [0, 1]"
-    assert area1 < 1.0, f"{name}: TEXCOORD_1 area {area1} exceeds the unit square"
-
-
-# ---------------------------------------------------------------------------------------------
-# glTF writer
-
-
-class Writer:
-    def __init__(self):
-        self.bin = bytearray()
-        self.views = []
-        self.accessors = []
-
-    def _view(self, data, target, name):
-        while len(self.bin) % 4:
-            self.bin.append(0)
-        self.views.append({"name": name, "buffer": 0, "byteOffset": len(self.bin),
-                           "byteLength": len(data), "target": target})
-        self.bin += data
-        return len(self.views) - 1
-
-    def vec(self, rows, kind, name, bounds=False):
-        rows = [tuple(r6(x) for x in row) for row in rows]
-        n = len(rows[0])
-        data = b"".join(struct.pack("<%df" % n, *row) for row in rows)
-        acc = {"name": name, "bufferView": self._view(data, 34962, name), "componentType": 5126,
-               "count": len(rows), "type": kind}
-        if bounds:
-            acc["min"] = [min(r[k] for r in rows) for k in range(n)]
-            acc["max"] = [max(r[k] for r in rows) for k in range(n)]
-        self.accessors.append(acc)
-        return len(self.accessors) - 1
-
-    def indices(self, tris, name):
-        flat = [i for t in tris for i in t]
-        assert max(flat) < 65536
-        data = struct.pack("<%dH" % len(flat), *flat)
-        self.accessors.append({"name": name, "bufferView": self._view(data, 34963, name),
-                               "componentType": 5123, "count": len(flat), "type": "SCALAR"})
-        return len(self.accessors) - 1
-
-    def primitive(self, g, name, material):
-        check(g, name)
-        return {
-            "attributes": {
-                "POSITION": self.vec(g["pos"], "VEC3", name + ".POSITION", bounds=True),
-                "NORMAL": self.vec(g["nrm"], "VEC3", name + ".NORMAL"),
-                "TEXCOORD_0": self.vec(g["uv0"], "VEC2", name + ".TEXCOORD_0"),
-                "TEXCOORD_1": self.vec(g["uv1"], "VEC2", name + ".TEXCOORD_1"),
-            },
-            "indices": self.indices(g["tri"], name + ".indices"),
-            "material": material,
-            "mode": 4,
-        }
-
-
-def quat_y(degrees):
-    h = math.radians(degrees) / 2
-    return [0.0, r6(math.sin(h)), 0.0, r6(math.cos(h))]
-
-
-def pbr(name, base, metallic, roughness, **extra):
-    m = {"name": name,
-         "pbrMetallicRoughness": {"baseColorFactor": list(base) + [1.0],
-                                  "metallicFactor": metallic, "roughnessFactor": roughness}}
-    m.update(extra)
-    return m
 
 
 def build():
@@ -407,20 +120,11 @@ def build():
     return gltf, bytes(w.bin), meshes
 
 
+
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
     gltf, data, meshes = build()
-    with open(os.path.join(out, NAME + ".bin"), "wb") as f:
-        f.write(data)
-    with open(os.path.join(out, NAME + ".gltf"), "w", encoding="utf-8", newline="\n") as f:
-        json.dump(gltf, f, indent=1, sort_keys=False)
-        f.write("\n")
-    total = 0
-    for m in meshes:
-        n = sum(gltf["accessors"][p["indices"]]["count"] // 3 for p in m["primitives"])
-        total += n
-        print(f"{m['name']}: {n} triangles")
-    print(f"total: {total} triangles, {len(data)} bytes of buffer")
+    write(out, NAME, gltf, data, meshes)
 
 
 if __name__ == "__main__":
