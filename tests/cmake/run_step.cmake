@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-# run(<what> <command>...) for the CMake-script tests: runs the command, sets `out` in the
+# Helpers for the CMake-script tests. run(<what> <command>...): runs the command, sets `out` in the
 # caller to its stdout and stderr, and fails the test with both (and the command) on a nonzero
 # exit. Messages start with ${RUN_STEP_TEST}; ${RUN_STEP_NOTE}, when set, is appended.
 function(run what)
@@ -8,4 +8,13 @@ function(run what)
     message(FATAL_ERROR "${RUN_STEP_TEST}: ${what}: exit ${rc}\ncommand: ${ARGN}\nstdout: ${out}\nstderr: ${err}\n${RUN_STEP_NOTE}")
   endif()
   set(out "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+# require(<variable>...): fails the test unless each was given with -D.
+function(require)
+  foreach(v ${ARGN})
+    if(NOT DEFINED ${v})
+      message(FATAL_ERROR "${RUN_STEP_TEST}: pass -D${v}=...")
+    endif()
+  endforeach()
 endfunction()

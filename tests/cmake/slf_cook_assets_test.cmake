@@ -15,11 +15,9 @@
 
 cmake_minimum_required(VERSION 3.20)
 
-foreach(v SLF_COOK SOURCE_DIR WORK_DIR)
-  if(NOT DEFINED ${v})
-    message(FATAL_ERROR "slf_cook_assets_test: pass -D${v}=...")
-  endif()
-endforeach()
+set(RUN_STEP_TEST slf_cook_assets_test)
+include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
+require(SLF_COOK SOURCE_DIR WORK_DIR)
 if(NOT NINJA)
   find_program(NINJA NAMES ninja ninja-build)
 endif()
@@ -32,8 +30,6 @@ set(example "${SOURCE_DIR}/examples/cook_assets")
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 
-set(RUN_STEP_TEST slf_cook_assets_test)
-include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
 
 function(configure build)
   run("configure ${build}" "${CMAKE_COMMAND}" -S "${example}" -B "${build}" -G Ninja

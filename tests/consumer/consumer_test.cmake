@@ -14,11 +14,9 @@
 #    and runs both on the cooked asset; its build files name neither tree either.
 # 3. The runtime program again, compiled with nothing but `pkg-config slfkit-runtime`.
 cmake_minimum_required(VERSION 3.25)
-foreach(v SOURCE_DIR CXX NINJA)
-  if(NOT DEFINED ${v})
-    message(FATAL_ERROR "consumer_test: pass -D${v}=...")
-  endif()
-endforeach()
+set(RUN_STEP_TEST consumer_test)
+include("${CMAKE_CURRENT_LIST_DIR}/../cmake/run_step.cmake")
+require(SOURCE_DIR CXX NINJA)
 
 string(RANDOM LENGTH 8 tag)
 set(tmp "$ENV{TMPDIR}")
@@ -36,9 +34,7 @@ else()
   message(FATAL_ERROR "consumer_test: pass -DBUILD_DIR=... (install it) or -DPREFIX=... (installed there)")
 endif()
 
-set(RUN_STEP_TEST consumer_test)
 set(RUN_STEP_NOTE "(work folder kept: ${work})")
-include("${CMAKE_CURRENT_LIST_DIR}/../cmake/run_step.cmake")
 
 # no_tree_paths(<what> <files>...): none of the files mentions the source or the build tree.
 function(no_tree_paths what)

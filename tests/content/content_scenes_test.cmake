@@ -4,13 +4,9 @@
 #   cmake -DSLF_COOK=<slf-cook> -DSLF_INFO=<slf-info> -DSOURCE_DIR=<slfkit> -DWORK_DIR=<scratch>
 #         -P content_scenes_test.cmake
 cmake_minimum_required(VERSION 3.25)
-foreach(v SLF_COOK SLF_INFO SOURCE_DIR WORK_DIR)
-  if(NOT DEFINED ${v})
-    message(FATAL_ERROR "content_scenes_test: pass -D${v}=...")
-  endif()
-endforeach()
 set(RUN_STEP_TEST content_scenes_test)
 include("${CMAKE_CURRENT_LIST_DIR}/../cmake/run_step.cmake")
+require(SLF_COOK SLF_INFO SOURCE_DIR WORK_DIR)
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(GLOB scenes "${SOURCE_DIR}/content/*/*.gltf")
 list(LENGTH scenes n)

@@ -8,15 +8,11 @@
 # The files are generated here (nothing binary is checked in); the library-level tests of the
 # same checks are in tests/cooker/import/gltf_hostile_test.cpp and tests/runtime/format/.
 cmake_minimum_required(VERSION 3.25)
-foreach(v SLF_COOK SLF_INFO SOURCE_DIR WORK_DIR)
-  if(NOT DEFINED ${v})
-    message(FATAL_ERROR "bad_inputs_test: pass -D${v}=...")
-  endif()
-endforeach()
-file(REMOVE_RECURSE "${WORK_DIR}")
-file(MAKE_DIRECTORY "${WORK_DIR}")
 set(RUN_STEP_TEST bad_inputs_test)
 include("${CMAKE_CURRENT_LIST_DIR}/../../cmake/run_step.cmake")
+require(SLF_COOK SLF_INFO SOURCE_DIR WORK_DIR)
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
 
 set(fast --method ceob --resolution 4 --angular 8x4 --clusters 2 --exemplars 2 --sparsity 4,2,2 --spp 4
          --lod-levels 1 --threads 2 --quiet)
