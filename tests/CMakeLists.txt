@@ -55,7 +55,8 @@ gtest_discover_tests(slf_cooker_tests TEST_PREFIX "cooker." PROPERTIES LABELS un
 
 # The CLI end to end, on a reduced sweep (the full Figure 4 sweep is scripts/run-fig4's job).
 add_test(NAME slf_eval_cli COMMAND ${CMAKE_COMMAND}
-  -DSLF_EVAL=$<TARGET_FILE:slf-eval> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_eval_cli
+  -DSLF_EVAL=$<TARGET_FILE:slf-eval> -DSLF_COOK=$<TARGET_FILE:slf-cook> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/slf_eval_cli
+  -DSCENE=${PROJECT_SOURCE_DIR}/content/fig4_sphere/fig4_alpha_0_05.gltf
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cooker/eval/slf_eval_cli_test.cmake)
 set_tests_properties(slf_eval_cli PROPERTIES LABELS cli)
 

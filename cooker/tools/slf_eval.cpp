@@ -5,6 +5,7 @@
 //
 // Exit codes: 0 success, 1 invalid input data, 2 invalid arguments, 3 I/O failure,
 // 4 internal error, 130 cancelled (Ctrl-C). Outputs are written only when everything succeeded.
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,9 +52,11 @@ int main(int argc, char** argv) {
 
   app.add_option("--synthetic", settings.synthetic, "Generated dataset: fig4 (the paper's Figure 4 sphere)")
       ->check(CLI::IsMember({"fig4"}));
-  app.add_option("--input", input, "HRDFs as .npy: float32/64, n x m1 x m2 (one plane) or n x m1 x m2 x 3 (linear RGB)")
+  app.add_option("--input", input,
+                 "HRDFs as .npy: float32/64, n x m1 x m2 (one plane) or n x m1 x m2 x 3 (linear RGB); or a baked object: "
+                 "an entry <key>.rawslf of slf-cook's --cache folder")
       ->check(CLI::ExistingFile);
-  app.add_option("--peak", settings.peak, "Eq. 5's l for --input: the brightest light's emitted radiance")
+  app.add_option("--peak", settings.peak, "Eq. 5's l for --input: the brightest light's emitted radiance (a .rawslf records the bake's)")
       ->check(CLI::PositiveNumber);
   app.add_option("--csv", csv, "Write roughness,method,coefficients,psnr_eq5,psnr,bytes to this file");
   app.add_option("--clusters", config.clusters, "tau: clusters (K-Means++, L1)")->check(CLI::Range(1, 65535));
@@ -78,7 +81,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     if (settings.synthetic.empty() == input.empty()) throw CLI::ValidationError("give exactly one of --synthetic and --input");
-    if (!input.empty() && !settings.peak) throw CLI::ValidationError("--input needs --peak (Eq. 5's brightest light intensity)");
+    if (!input.empty() && !settings.peak && std::filesystem::path(input).extension() != ".rawslf")
+      throw CLI::ValidationError("--input needs --peak (Eq. 5's brightest light intensity)");
     config.methods = parse_methods(methods);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);

@@ -215,7 +215,10 @@ void store_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key, 
 }
 
 RawSlfCacheLoad load_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key) {
-  const std::filesystem::path path = raw_slf_cache_path(dir, key);
+  return load_raw_slf_file(raw_slf_cache_path(dir, key));
+}
+
+RawSlfCacheLoad load_raw_slf_file(const std::filesystem::path& path) {
   const auto miss = [&](const std::string& why) { return RawSlfCacheLoad{std::nullopt, path.string() + ": " + why}; };
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);

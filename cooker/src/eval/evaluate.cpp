@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "slf/cook/bake/raw_slf_cache.h"
 #include "slf/cook/encode/encode_object.h"
 #include "slf/cook/eval/npy_io.h"
 
@@ -22,7 +23,21 @@ std::vector<Dataset> assemble(const EvalSettings& s, const Progress& progress) {
   if (s.synthetic.empty() == s.input.empty())
     throw CookError(CookErrorKind::invalid_arguments, "settings", "source", "give exactly one of a synthetic dataset and an input file");
   std::vector<Dataset> out;
-  if (!s.input.empty()) {
+  if (!s.input.empty() && s.input.extension() == ".rawslf") {
+    // A baked object from slf-cook's cache: all three planes, and the peak the bake recorded.
+    RawSlfCacheLoad loaded = load_raw_slf_file(s.input);
+    if (!loaded.slf) throw CookError(CookErrorKind::invalid_input, "", "", loaded.miss_reason + " (not a valid .rawslf)");
+    if (s.peak) {
+      if (!(*s.peak > 0.0)) throw CookError(CookErrorKind::invalid_arguments, "settings", "peak", "the peak must be positive");
+      loaded.slf->peak = static_cast<float>(*s.peak);
+    }
+    if (!(loaded.slf->peak > 0.0f))
+      throw CookError(CookErrorKind::invalid_input, s.input.string(), "", "the baked object records no positive peak: give --peak");
+    Dataset d;
+    d.about.name = fmt::format("{} ({})", loaded.slf->name, s.input.filename().string());
+    d.slf = std::move(*loaded.slf);
+    out.push_back(std::move(d));
+  } else if (!s.input.empty()) {
     if (!s.peak || !(*s.peak > 0.0))
       throw CookError(CookErrorKind::invalid_arguments, "settings", "peak", "an input file needs a positive peak (Eq. 5's l)");
     NpyHrdfs loaded;

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # End-to-end checks of slf-eval as a process: a small sweep writes the documented CSV, and bad
 # arguments or input give the documented exit code and message without touching outputs.
-# Run by CTest with -DSLF_EVAL=<binary> -DWORK_DIR=<scratch dir>.
+# Run by CTest with -DSLF_EVAL=<binary> -DSLF_COOK=<binary> -DSCENE=<a content glTF> -DWORK_DIR=<scratch dir>.
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 
@@ -42,7 +42,31 @@ run_eval(2 "ksvd: t .* = 4 is out of range .*t <= k = 2" --synthetic fig4 --spat
 # Invalid input data: exit 1, the file named.
 file(WRITE "${WORK_DIR}/bad.npy" "this is not numpy")
 run_eval(1 "bad.npy" --input "${WORK_DIR}/bad.npy" --peak 10 --csv "${csv}")
+file(WRITE "${WORK_DIR}/bad.rawslf" "not a cache entry")
+run_eval(1 "bad.rawslf: .*not a valid .rawslf" --input "${WORK_DIR}/bad.rawslf" --csv "${csv}")
 file(READ "${csv}" after)
 if(NOT before STREQUAL after)
   message(FATAL_ERROR "a failed run changed the existing CSV")
+endif()
+
+# A baked object: slf-cook's cache entry (<key>.rawslf) is slf-eval input, with the bake's peak.
+execute_process(COMMAND "${SLF_COOK}" "${SCENE}" -o "${WORK_DIR}/cooked" --cache "${WORK_DIR}/cache" --method cpca
+                        --resolution 6 --angular 8x4 --spp 8 --clusters 2 --sparsity 4,2,2 --lod-levels 1 --quiet
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "slf-cook for the .rawslf input failed: ${err}")
+endif()
+file(GLOB entries "${WORK_DIR}/cache/*.rawslf")
+list(LENGTH entries n)
+if(NOT n EQUAL 2)
+  message(FATAL_ERROR "expected two baked objects in the cache, got ${n}")
+endif()
+list(GET entries 0 entry)
+set(baked_csv "${WORK_DIR}/baked.csv")
+run_eval(0 "Sphere|Ground" --input "${entry}" --coefficients 2,4 --clusters 2 --exemplars 4 --atoms 8
+         --threads 2 --quiet --csv "${baked_csv}")
+file(STRINGS "${baked_csv}" lines)
+list(LENGTH lines count)
+if(NOT count EQUAL 9)
+  message(FATAL_ERROR "expected a header and 8 rows from the baked object, got ${count}: ${lines}")
 endif()

@@ -71,5 +71,7 @@ struct RawSlfCacheLoad {
 // Looks `key` up. A missing, truncated, oversized or corrupt file is a miss with a reason,
 // never an exception or a crash (only std::bad_alloc can escape).
 RawSlfCacheLoad load_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key);
+// The same for one entry named by its path (slf-eval --input evaluates a baked object from it).
+RawSlfCacheLoad load_raw_slf_file(const std::filesystem::path& path);
 
 } // namespace slf::cook

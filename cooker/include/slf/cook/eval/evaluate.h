@@ -19,7 +19,8 @@ namespace slf::cook {
 
 struct EvalSettings {
   // Exactly one source: `synthetic` ("fig4": the sphere at every value of `roughness`, with
-  // `fig4`'s other parameters) or `input` (a .npy file) with its `peak` (Eq. 5's l).
+  // `fig4`'s other parameters) or `input`: a .npy file with its `peak` (Eq. 5's l), or a baked
+  // object, an entry `<key>.rawslf` of slf-cook's cache, whose peak is the bake's unless given.
   std::string synthetic;
   std::vector<double> roughness{0.5, 0.05, 0.005};
   Fig4Params fig4;
