@@ -118,11 +118,12 @@ int screenshot(const Options& o, view::CookedScene& scene) {
   }
   gl::MaterialLibrary materials;
   cook::RgbImage image;
+  std::string wrote; // said only once the file is written
   if (o.compare.empty()) {
     auto shot = render_shot(o, scene, camera, materials);
     if (!shot) return tools::fail(kTool, ExitCode::internal, shot.error());
     image = std::move(shot.value().image);
-    fmt::print(stderr, "wrote {} ({}x{}, {})\n", o.screenshot, o.width, o.height, shot.value().report);
+    wrote = fmt::format("{}x{}, {}", o.width, o.height, shot.value().report);
   } else {
     // The path-traced reference, then every method beside the scene, on one strip.
     std::vector<cook::RgbImage> tiles;
@@ -146,13 +147,14 @@ int screenshot(const Options& o, view::CookedScene& scene) {
       order += fmt::format(", {}", method_name(m));
     }
     image = cook::side_by_side(tiles);
-    fmt::print(stderr, "wrote {} (left to right: {})\n", o.screenshot, order);
+    wrote = fmt::format("left to right: {}", order);
   }
   try {
     cook::write_image(o.screenshot, image, cook::image_format_for(o.screenshot), o.exposure);
   } catch (const std::runtime_error& e) {
     return tools::fail(kTool, ExitCode::io, e.what());
   }
+  fmt::print(stderr, "wrote {} ({})\n", o.screenshot, wrote);
   return 0;
 }
 
@@ -331,6 +333,7 @@ int window(const Options& o, view::CookedScene& scene) {
 } // namespace
 
 int main(int argc, char** argv) {
+  tools::report_write_limits_as_errors(); // screenshots and side-by-side images
   CLI::App app{"slf-view: a cooked scene in real time, its surface light fields decoded on the GPU"};
   app.set_version_flag("--version", std::string("slf-view ") + std::string(slf::kVersion));
   Options o;

@@ -26,6 +26,10 @@ void warn(std::string_view tool, std::string_view what) { fmt::print(stderr, "{}
 void install_cancel_handler() {
   std::signal(SIGINT, on_cancel_signal);
   std::signal(SIGTERM, on_cancel_signal);
+  report_write_limits_as_errors();
+}
+
+void report_write_limits_as_errors() {
   // Past a file-size limit (ulimit -f, a quota'd build sandbox) the kernel kills the process
   // with SIGXFSZ unless it is ignored; ignored, the write fails with EFBIG and the tool reports
   // it like a full disk: an I/O error naming the file, previous outputs intact.

@@ -26,9 +26,13 @@ int fail(std::string_view tool, ExitCode code, std::string_view what);
 void warn(std::string_view tool, std::string_view what);
 
 // Installs handlers for SIGINT and SIGTERM that only set a flag (async-signal-safe); long work
-// polls cancel_requested() from its Progress callback and stops cleanly. Also ignores SIGXFSZ,
-// so a file-size limit fails the write (an I/O error) instead of killing the tool. Idempotent.
+// polls cancel_requested() from its Progress callback and stops cleanly. Also calls
+// report_write_limits_as_errors(). Idempotent.
 void install_cancel_handler();
+// Ignores SIGXFSZ, so a file-size limit fails the write (an I/O error the tool reports, like a
+// full disk) instead of killing the tool. Every tool that writes files calls it (slf-view, which
+// handles its window's own events, calls only this). Idempotent.
+void report_write_limits_as_errors();
 bool cancel_requested();
 
 } // namespace slf::tools
