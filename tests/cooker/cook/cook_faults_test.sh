@@ -135,12 +135,14 @@ done
 temps=$(find "$out" "$cache" -name '*.tmp-*' | wc -l)
 # ---- 4. a full disk: the file-size limit stops the write part-way, as a full disk would ----
 full_before=$(sha256sum <"$out/a.slf")
+# Killed cooks above may have left temporaries in $out; only new ones count against the full-disk cook.
+temps_before=$(find "$out" -name '*.tmp-*' | sort)
 cp "$work/scenes/b.gltf" "$work/scenes/kill/a.gltf"
 rc=0
 (ulimit -f 2; exec "$cook" "$work/scenes/kill/a.gltf" -o "$out" "${opts[@]}") >/dev/null 2>"$work/full.err" || rc=$?
 [ "$rc" -eq 3 ] || fail "a cook past the file-size limit exited $rc, expected 3 (I/O): $(cat "$work/full.err")"
 grep -q "a.slf.*File too large" "$work/full.err" || fail "the full-disk message does not name the file: $(cat "$work/full.err")"
 [ "$(sha256sum <"$out/a.slf")" = "$full_before" ] || fail "a cook past the file-size limit changed the previous asset"
-[ -z "$(find "$out" -name '*.tmp-*')" ] || fail "a cook past the file-size limit left a temporary behind"
+[ "$(find "$out" -name '*.tmp-*' | sort)" = "$temps_before" ] || fail "a cook past the file-size limit left a temporary behind"
 
 echo "cook_faults_test: passed: $concurrent concurrent cooks in $rounds rounds, $kills kills ($interrupted interrupted, $finished finished first; cook ${span_ms} ms), $corrupted corrupted cache entries; $temps temporaries left by killed cooks (never read)"
