@@ -143,6 +143,8 @@ rc=0
 [ "$rc" -eq 3 ] || fail "a cook past the file-size limit exited $rc, expected 3 (I/O): $(cat "$work/full.err")"
 grep -q "a.slf.*File too large" "$work/full.err" || fail "the full-disk message does not name the file: $(cat "$work/full.err")"
 [ "$(sha256sum <"$out/a.slf")" = "$full_before" ] || fail "a cook past the file-size limit changed the previous asset"
-[ "$(find "$out" -name '*.tmp-*' | sort)" = "$temps_before" ] || fail "a cook past the file-size limit left a temporary behind"
+temps_after=$(find "$out" -name '*.tmp-*' | sort)
+[ "$temps_after" = "$temps_before" ] ||
+  fail "a cook past the file-size limit left a temporary behind: $(comm -13 <(echo "$temps_before") <(echo "$temps_after"))"
 
 echo "cook_faults_test: passed: $concurrent concurrent cooks in $rounds rounds, $kills kills ($interrupted interrupted, $finished finished first; cook ${span_ms} ms), $corrupted corrupted cache entries; $temps temporaries left by killed cooks (never read)"
