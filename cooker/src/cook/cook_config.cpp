@@ -229,6 +229,70 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
   }
 }
 
+namespace {
+
+std::string config_path(const fs::path& p, const fs::path& config_dir) {
+  if (config_dir.empty()) return p.generic_string();
+  const fs::path abs = fs::weakly_canonical(fs::absolute(p));
+  const fs::path dir = fs::weakly_canonical(fs::absolute(config_dir));
+  const fs::path rel = abs.lexically_relative(dir);
+  if (!rel.empty() && *rel.begin() != "..") return rel.generic_string();
+  return abs.generic_string();
+}
+
+json sparsity_json(const std::array<std::uint32_t, 3>& t) { return json::array({t[0], t[1], t[2]}); }
+
+} // namespace
+
+std::string cook_config_json(const CookSettings& s, const fs::path& config_dir, const CookCliConfig* cli) {
+  json doc = json::object();
+  json methods = json::array();
+  for (Method m : s.methods) methods.push_back(std::string(method_traits(m).name));
+  doc["method"] = methods;
+  doc["clusters"] = s.clusters;
+  if (s.exemplars) doc["exemplars"] = *s.exemplars;
+  if (s.sparsity) doc["sparsity"] = sparsity_json(*s.sparsity);
+  doc["error"] = s.epsilon;
+  doc["angular"] = fmt::format("{}x{}", s.bake.m1, s.bake.m2);
+  doc["resolution"] = s.placement.resolution;
+  doc["spp"] = s.bake.incident_samples;
+  doc["lod_levels"] = s.lod_levels;
+  doc["chroma_subsample"] = s.chroma_subsample;
+  doc["placement"] = s.placement.mode == PlacementMode::texel    ? "texel"
+                     : s.placement.mode == PlacementMode::vertex ? "vertex"
+                                                                 : "auto";
+  if (s.environment) {
+    if (s.environment->color) {
+      const glm::vec3 c = *s.environment->color;
+      doc["environment"] = json::array({c.x, c.y, c.z});
+    } else if (!s.environment->hdr_path.empty()) {
+      doc["environment"] = config_path(s.environment->hdr_path, config_dir);
+    }
+  }
+  doc["seed"] = s.seed;
+  if (!s.cache_dir.empty()) doc["cache"] = config_path(s.cache_dir, config_dir);
+  if (cli) {
+    if (cli->output) doc["output"] = config_path(*cli->output, config_dir);
+    if (cli->report) doc["report"] = config_path(*cli->report, config_dir);
+    if (cli->quiet) doc["quiet"] = *cli->quiet;
+  }
+  if (!s.objects.empty()) {
+    json objects = json::object();
+    for (const auto& [name, o] : s.objects) {
+      json e = json::object();
+      if (o.resolution) e["resolution"] = *o.resolution;
+      if (o.spp) e["spp"] = *o.spp;
+      if (o.clusters) e["clusters"] = *o.clusters;
+      if (o.exemplars) e["exemplars"] = *o.exemplars;
+      if (o.sparsity) e["sparsity"] = sparsity_json(*o.sparsity);
+      if (o.epsilon) e["error"] = *o.epsilon;
+      objects[name] = e;
+    }
+    doc["objects"] = objects;
+  }
+  return doc.dump(2) + "\n";
+}
+
 void load_cook_config(const fs::path& file, CookSettings& settings, CookCliConfig* cli) {
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(file, ec);

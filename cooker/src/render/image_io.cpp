@@ -42,12 +42,7 @@ void write_pfm(const std::filesystem::path& tmp, const std::filesystem::path& pa
 }
 
 void write_png(const std::filesystem::path& tmp, const std::filesystem::path& path, const RgbImage& image, float exposure) {
-  const float scale = std::exp2(exposure);
-  std::vector<std::uint8_t> bytes(image.pixels.size() * 3);
-  for (std::size_t i = 0; i < image.pixels.size(); ++i)
-    for (int c = 0; c < 3; ++c)
-      bytes[i * 3 + static_cast<std::size_t>(c)] =
-          static_cast<std::uint8_t>(std::lround(255.0f * srgb_encode(image.pixels[i][c] * scale)));
+  const std::vector<std::uint8_t> bytes = tone_map_srgb8(image, exposure, 3);
   if (!stbi_write_png(tmp.c_str(), image.width, image.height, 3, bytes.data(), image.width * 3))
     fail_write(path, "PNG encoding or writing failed");
 }
@@ -64,6 +59,21 @@ void write_exr(const std::filesystem::path& tmp, const std::filesystem::path& pa
 }
 
 } // namespace
+
+std::vector<std::uint8_t> tone_map_srgb8(const RgbImage& image, float exposure, int channels) {
+  const float scale = std::exp2(exposure);
+  const auto ch = static_cast<std::size_t>(channels);
+  std::vector<std::uint8_t> bytes(image.pixels.size() * ch, 255);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      bytes[i * ch + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(255.0f * srgb_encode(image.pixels[i][c] * scale)));
+  return bytes;
+}
+
+float srgb_decode(float encoded) {
+  const float x = std::clamp(encoded, 0.0f, 1.0f);
+  return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f);
+}
 
 ImageFormat image_format_for(const std::filesystem::path& path) {
   std::string ext = path.extension().string();

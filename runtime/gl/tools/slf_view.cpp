@@ -25,6 +25,7 @@
 #include "slf/cook/render/image_compare.h"
 #include "slf/gl/program.h"
 #include "slf/tool/tool.h"
+#include "slf/view/orbit_camera.h"
 #include "slf/view/scene_renderer.h"
 
 namespace {
@@ -160,27 +161,7 @@ int screenshot(const Options& o, view::CookedScene& scene) {
 
 // ---- the window ------------------------------------------------------------------------------
 
-struct Orbit {
-  glm::vec3 target{0.0f};
-  float distance = 5.0f, yaw = 0.0f, pitch = 0.3f, fov = 0.785f;
-  cook::PinholeCamera camera() const {
-    cook::PinholeCamera c;
-    c.look_at = target;
-    c.position = target + distance * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch), std::cos(pitch) * std::cos(yaw));
-    c.vertical_fov = fov;
-    return c;
-  }
-  static Orbit from(const cook::PinholeCamera& c) {
-    Orbit o;
-    o.target = c.look_at;
-    const glm::vec3 d = c.position - c.look_at;
-    o.distance = std::max(glm::length(d), 1e-3f);
-    o.pitch = std::asin(std::clamp(d.y / o.distance, -1.0f, 1.0f));
-    o.yaw = std::atan2(d.x, d.z);
-    o.fov = c.vertical_fov;
-    return o;
-  }
-};
+using Orbit = view::OrbitCamera;
 
 struct WindowState {
   Orbit orbit;

@@ -9,6 +9,8 @@
 namespace slf::cook {
 namespace {
 
+namespace fs = std::filesystem;
+
 CookError error_of(const std::string& text, CookSettings s = {}) {
   try {
     apply_cook_config(text, "/cfg/cook.json", s);
@@ -121,6 +123,79 @@ TEST(CookConfig, MistakesNameTheFileAndTheKey) {
   EXPECT_EQ(huge.kind(), CookErrorKind::invalid_arguments);
   EXPECT_EQ(huge.file(), "/cfg/cook.json");
   EXPECT_NE(huge.what_only().find("invalid JSON"), std::string::npos) << huge.what();
+}
+
+// What cook_config_json writes, apply_cook_config reads back into the same settings (the
+// editor's "Save config"; slf-cook --config then cooks the same bytes).
+TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
+  CookSettings s;
+  s.methods = {Method::sh, Method::ceob};
+  s.clusters = 6;
+  s.exemplars = 11;
+  s.sparsity = std::array<std::uint32_t, 3>{24, 12, 6};
+  s.epsilon = 0.0123456789;
+  s.bake.m1 = 16;
+  s.bake.m2 = 8;
+  s.placement.resolution = 40;
+  s.placement.mode = PlacementMode::texel;
+  s.bake.incident_samples = 77;
+  s.lod_levels = 3;
+  s.chroma_subsample = true;
+  s.environment.emplace();
+  s.environment->color = glm::vec3(0.1f, 0.25f, 3.0f);
+  s.seed = 12345678901ull;
+  s.cache_dir = "/cfg/cache";
+  s.objects["Floor"].resolution = 12;
+  s.objects["Floor"].clusters = 3;
+  s.objects["Floor"].sparsity = std::array<std::uint32_t, 3>{4, 2, 2};
+  s.objects["Floor"].epsilon = 0.5;
+  s.objects["Ring"].spp = 9;
+  s.objects["Ring"].exemplars = 5;
+  CookCliConfig cli;
+  cli.output = "/elsewhere/out";
+  cli.report = "/cfg/r/report.json";
+  cli.quiet = true;
+  const std::string text = cook_config_json(s, "/cfg", &cli);
+  EXPECT_NE(text.find("\"cache\": \"cache\""), std::string::npos) << text; // relative below the config's folder
+  EXPECT_NE(text.find("\"output\": \"/elsewhere/out\""), std::string::npos) << text;
+
+  CookSettings back;
+  CookCliConfig back_cli;
+  apply_cook_config(text, "/cfg/cook.json", back, &back_cli);
+  EXPECT_EQ(back.methods, s.methods);
+  EXPECT_EQ(back.clusters, s.clusters);
+  EXPECT_EQ(back.exemplars, s.exemplars);
+  EXPECT_EQ(back.sparsity, s.sparsity);
+  EXPECT_EQ(back.epsilon, s.epsilon); // exactly: the JSON number is the shortest round-trip form
+  EXPECT_EQ(back.bake.m1, 16);
+  EXPECT_EQ(back.bake.m2, 8);
+  EXPECT_EQ(back.placement.resolution, 40);
+  EXPECT_EQ(back.placement.mode, PlacementMode::texel);
+  EXPECT_EQ(back.bake.incident_samples, 77);
+  EXPECT_EQ(back.lod_levels, 3);
+  EXPECT_TRUE(back.chroma_subsample);
+  ASSERT_TRUE(back.environment && back.environment->color);
+  EXPECT_EQ(*back.environment->color, *s.environment->color);
+  EXPECT_EQ(back.seed, s.seed);
+  EXPECT_EQ(back.cache_dir, fs::path("/cfg/cache"));
+  EXPECT_EQ(back_cli.output, cli.output);
+  EXPECT_EQ(back_cli.report, cli.report);
+  EXPECT_EQ(back_cli.quiet, true);
+  ASSERT_EQ(back.objects.size(), 2u);
+  EXPECT_EQ(back.objects["Floor"].resolution, 12);
+  EXPECT_EQ(back.objects["Floor"].clusters, 3u);
+  EXPECT_EQ(back.objects["Floor"].sparsity, s.objects["Floor"].sparsity);
+  EXPECT_EQ(back.objects["Floor"].epsilon, 0.5);
+  EXPECT_FALSE(back.objects["Floor"].exemplars);
+  EXPECT_EQ(back.objects["Ring"].spp, 9);
+  EXPECT_EQ(back.objects["Ring"].exemplars, 5u);
+  // Defaults left unset stay unset: the method's own k and t.
+  CookSettings plain;
+  CookSettings plain_back;
+  apply_cook_config(cook_config_json(plain, "/cfg"), "/cfg/cook.json", plain_back);
+  EXPECT_FALSE(plain_back.exemplars);
+  EXPECT_FALSE(plain_back.sparsity);
+  EXPECT_FALSE(plain_back.environment);
 }
 
 TEST(CookConfig, AngularParsesOnlyWellFormedSizes) {

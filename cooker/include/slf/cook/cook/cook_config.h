@@ -43,6 +43,16 @@ void apply_cook_config(std::string_view json_text, const std::filesystem::path& 
 // Reads `file` (at most 1 MiB; CookError io when unreadable) and applies it.
 void load_cook_config(const std::filesystem::path& file, CookSettings& settings, CookCliConfig* cli = nullptr);
 
+// The config text that apply_cook_config reads back into the same settings: every value that
+// changes the cooked bytes (methods, tau, k, t, epsilon, angular, resolution, spp, LOD levels,
+// chroma, placement, environment, seed, the per-object table), and from `cli` the output,
+// report and quiet keys. Paths (an environment .hdr, the cache, `cli`'s) are written relative
+// to `config_dir` where they lie below it, absolute otherwise, since the reader anchors them at
+// the config's folder. Not written: threads (the bytes do not depend on it) and the scene.
+// What the editor saves (`slf-cook --config FILE` then cooks the same bytes).
+std::string cook_config_json(const CookSettings& settings, const std::filesystem::path& config_dir,
+                             const CookCliConfig* cli = nullptr);
+
 // "32x16" -> m1 = 32, m2 = 16, each in [1, kMaxAngular]; std::nullopt otherwise.
 std::optional<std::pair<int, int>> parse_angular(std::string_view text);
 

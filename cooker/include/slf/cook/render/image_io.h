@@ -5,6 +5,7 @@
 // leaves an existing file untouched.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -35,6 +36,12 @@ ImageFormat image_format_for(const std::filesystem::path& path);
 // float RGB). Throws std::runtime_error naming the path on any failure.
 void write_image(const std::filesystem::path& path, const RgbImage& image, ImageFormat format, float exposure = 0.0f);
 
+// What write_image stores in a PNG, in memory: each channel times 2^exposure, clamped and
+// sRGB-encoded, `channels` (3 or 4; alpha 255) bytes per pixel, row 0 first. The editor shows
+// its views through it, so the window and the screenshot agree.
+std::vector<std::uint8_t> tone_map_srgb8(const RgbImage& image, float exposure, int channels);
+// The inverse of the sRGB encoding (IEC 61966-2-1) for one value in [0, 1].
+float srgb_decode(float encoded);
 // Reads a PFM written by write_image (for tests and image comparisons). Throws
 // std::runtime_error naming the path for anything malformed; never reads past the file.
 RgbImage read_pfm(const std::filesystem::path& path);
