@@ -39,6 +39,7 @@ add_subdirectory(tools/common)
 add_subdirectory(runtime)
 add_subdirectory(cooker)
 add_subdirectory(runtime/gl)
+add_subdirectory(editor)
 
 if(SLF_BUILD_TESTS)
   enable_testing()

@@ -11,9 +11,10 @@ find_package(TBB REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)     # tools only
-find_package(glfw3 3.3 REQUIRED) # slf-view's window only
+find_package(glfw3 3.3 REQUIRED) # the windows of slf-view and slf-editor only
+find_package(Threads REQUIRED)
 
-foreach(lib zstd xxhash draco stb epoxy egl tinyexr)
+foreach(lib zstd xxhash draco stb epoxy egl imgui tinyexr)
   slfkit_system_library(${lib} _slf_found)
   if(NOT _slf_found)
     message(FATAL_ERROR "slfkit needs ${lib} (scripts/install-deps installs every dependency)")

@@ -18,7 +18,8 @@ set(_slf_component_targets_runtime slf_runtime)
 set(_slf_component_targets_cooker slf_import slf_image_io slf_cooker)
 set(_slf_component_targets_runtime_gl slf_runtime_gl)
 set(_slf_component_targets_view slf_view)
-foreach(component runtime cooker runtime_gl view)
+set(_slf_component_targets_editor slf_editor)
+foreach(component runtime cooker runtime_gl view editor)
   # Shared builds: libslf_runtime.so.0.1 (0.x: minor versions may break the ABI).
   set_target_properties(${_slf_component_targets_${component}} PROPERTIES
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
@@ -30,13 +31,13 @@ foreach(component runtime cooker runtime_gl view)
           DESTINATION ${SLFKIT_CMAKE_DIR})
 endforeach()
 
-install(DIRECTORY runtime/include/ cooker/include/ runtime/gl/include/ runtime/gl/view/include/
+install(DIRECTORY runtime/include/ cooker/include/ runtime/gl/include/ runtime/gl/view/include/ editor/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(FILES ${PROJECT_BINARY_DIR}/runtime/include/slf/core/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/slf/core)
 install(DIRECTORY shaders/ DESTINATION ${SLFKIT_SHADER_DIR} PATTERN "test" EXCLUDE)
 
 # ---- tools, exported as imported executables (slf_cook_assets() runs slfkit::slf-cook) ----
-set(_slf_tools slf-cook slf-info slf-eval slf-render slf-view)
+set(_slf_tools slf-cook slf-info slf-eval slf-render slf-view slf-editor)
 install(TARGETS ${_slf_tools} EXPORT slfkit-tools RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT slfkit-tools NAMESPACE slfkit:: FILE slfkit-tools-targets.cmake DESTINATION ${SLFKIT_CMAKE_DIR})
 
@@ -78,7 +79,7 @@ set(CPACK_PACKAGE_NAME slfkit)
 set(CPACK_PACKAGE_VENDOR "slfkit")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Precomputed surface light fields: cooker, GPU runtime and CMake package")
 set(CPACK_PACKAGE_DESCRIPTION
-    "Bakes glTF 2.0 scenes into surface light fields and compresses them (CEOB, CPCA, SH, K-SVD) into .slf assets; streams and decodes them in OpenGL 4.5. Tools slf-cook, slf-info, slf-eval, slf-render, slf-view; libraries, headers, shaders and find_package(slfkit).")
+    "Bakes glTF 2.0 scenes into surface light fields and compresses them (CEOB, CPCA, SH, K-SVD) into .slf assets; streams and decodes them in OpenGL 4.5. Tools slf-cook, slf-info, slf-eval, slf-render, slf-view, slf-editor; libraries, headers, shaders and find_package(slfkit).")
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_GENERATOR DEB)
@@ -89,7 +90,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION libdevel)
 # dpkg-shlibdeps; the -dev packages are what find_package(slfkit) and the .pc files need.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "cmake (>= 3.25), pkg-config, libglm-dev, libfmt-dev, libzstd-dev, libxxhash-dev, libeigen3-dev, libtbb-dev, libembree-dev, nlohmann-json3-dev, libdraco-dev, libstb-dev, libtinyexr-dev, libepoxy-dev, libegl-dev")
+    "cmake (>= 3.25), pkg-config, libglm-dev, libfmt-dev, libzstd-dev, libxxhash-dev, libeigen3-dev, libtbb-dev, libembree-dev, nlohmann-json3-dev, libdraco-dev, libstb-dev, libtinyexr-dev, libepoxy-dev, libegl-dev, libimgui-dev")
 # Headless rendering (slf-view --screenshot) needs an EGL vendor: Mesa's, or a GPU driver's.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libegl-mesa0, libgl1-mesa-dri")
 include(CPack)

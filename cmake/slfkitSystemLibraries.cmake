@@ -6,14 +6,14 @@
 #
 #   slfkit_system_library(<name> <found variable>)
 #
-# <name>: zstd, xxhash, draco, stb, epoxy, egl (pkg-config modules, target PkgConfig::slf_<name>)
+# <name>: zstd, xxhash, draco, stb, epoxy, egl, imgui (pkg-config modules, target PkgConfig::slf_<name>)
 # or tinyexr (no .pc file: found as a library, target slf_tinyexr). Sets <found variable> to TRUE
 # or FALSE; never fails by itself, so the caller decides how to report it.
 
 include_guard(GLOBAL)
 
 function(slfkit_system_library name found_var)
-  set(modules zstd libzstd xxhash libxxhash draco draco stb stb epoxy epoxy egl egl)
+  set(modules zstd libzstd xxhash libxxhash draco draco stb stb epoxy epoxy egl egl imgui imgui)
   if(name STREQUAL "tinyexr")
     if(NOT TARGET slf_tinyexr)
       find_library(SLFKIT_TINYEXR_LIBRARY tinyexr DOC "tinyexr (Debian: libtinyexr-dev)")

@@ -45,6 +45,7 @@ target_compile_options(slf_cooker_tests PRIVATE -Wno-conversion -Wno-shadow)
 # executables, so it comes after them.
 add_subdirectory(runtime/format)
 add_subdirectory(runtime/gl)
+add_subdirectory(editor)
 foreach(stage import place trace bake write pipeline render cook)
   add_subdirectory(cooker/${stage})
 endforeach()

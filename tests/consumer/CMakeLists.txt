@@ -6,7 +6,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(slfkit_consumer LANGUAGES CXX)
 
-find_package(slfkit 0.1 CONFIG REQUIRED COMPONENTS runtime cooker runtime_gl view)
+find_package(slfkit 0.1 CONFIG REQUIRED COMPONENTS runtime cooker runtime_gl view editor)
 message(STATUS "slfkit ${slfkit_VERSION}: shaders in ${slfkit_SHADER_DIR}")
 
 set(SLF_CONSUMER_SCENE "" CACHE FILEPATH "glTF scene to cook")
@@ -31,7 +31,11 @@ target_link_libraries(decode_sample PRIVATE slfkit::runtime)
 add_executable(load_cooked load_cooked.cpp)
 target_link_libraries(load_cooked PRIVATE slfkit::view slfkit::cooker)
 
+add_executable(embed_editor embed_editor.cpp)
+target_link_libraries(embed_editor PRIVATE slfkit::editor)
+
 get_filename_component(_stem "${SLF_CONSUMER_SCENE}" NAME_WE)
 enable_testing()
 add_test(NAME decode_sample COMMAND decode_sample ${CMAKE_CURRENT_BINARY_DIR}/assets/${_stem}.slf)
 add_test(NAME load_cooked COMMAND load_cooked ${CMAKE_CURRENT_BINARY_DIR}/assets/${_stem}.gltf)
+add_test(NAME embed_editor COMMAND embed_editor ${SLF_CONSUMER_SCENE} ${CMAKE_CURRENT_BINARY_DIR}/editor-work)

@@ -60,7 +60,7 @@ if(n LESS 5)
   message(FATAL_ERROR "consumer_test: only ${n} CMake/pkg-config files installed: ${package_files}")
 endif()
 no_tree_paths("installed package" ${package_files})
-foreach(f bin/slf-cook bin/slf-info bin/slf-view include/slf/core/version.h include/slf/format/slf_reader.h
+foreach(f bin/slf-cook bin/slf-info bin/slf-view bin/slf-editor include/slf/editor/editor_panel.h include/slf/core/version.h include/slf/format/slf_reader.h
           include/slf/cook/cook/cook.h include/slf/gl/streamer.h include/slf/view/scene_renderer.h)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "consumer_test: ${f} not installed")
