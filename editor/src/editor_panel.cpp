@@ -243,7 +243,9 @@ void EditorPanel::refresh_shown(View& v) {
   if (!v.texture || v.tex_w != v.shown.width || v.tex_h != v.shown.height) {
     if (v.texture) glDeleteTextures(1, &v.texture);
     glCreateTextures(GL_TEXTURE_2D, 1, &v.texture);
-    glTextureStorage2D(v.texture, 1, GL_SRGB8_ALPHA8, v.shown.width, v.shown.height);
+    // Plain RGBA8: the bytes are already sRGB-encoded (tone_map_srgb8, as the PNG screenshot),
+    // and ImGui's OpenGL3 backend draws textures as they are into a non-sRGB framebuffer.
+    glTextureStorage2D(v.texture, 1, GL_RGBA8, v.shown.width, v.shown.height);
     glTextureParameteri(v.texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTextureParameteri(v.texture, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     v.tex_w = v.shown.width;
@@ -510,6 +512,7 @@ void EditorPanel::draw_controls() {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(380, 640), ImGuiCond_FirstUseEver);
   ImGui::Begin("slfkit editor");
+  ImGui::PushItemWidth(180.0f); // room for the labels, which carry the paper's names
   ImGui::TextWrapped("%s", session_.scene().string().c_str());
   ImGui::InputText("##open", &open_path_);
   ImGui::SameLine();
@@ -632,12 +635,13 @@ void EditorPanel::draw_controls() {
   }
   if (!save_message_.empty()) ImGui::TextWrapped("%s", save_message_.c_str());
   for (const std::string& e : errors()) message(e, true);
+  ImGui::PopItemWidth();
   ImGui::End();
 }
 
 void EditorPanel::draw_views() {
   ImGui::SetNextWindowPos(ImVec2(396, 8), ImGuiCond_FirstUseEver);
-  ImGui::Begin("Views");
+  ImGui::Begin("Views", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   const ImGuiIO& io = ImGui::GetIO();
   const std::vector<ViewStats> st = stats();
   auto caption = [&](std::size_t i) {
@@ -723,8 +727,9 @@ void EditorPanel::draw_views() {
 }
 
 void EditorPanel::draw_stats() {
-  ImGui::SetNextWindowPos(ImVec2(396, 560), ImGuiCond_FirstUseEver);
-  ImGui::Begin("Statistics");
+  // Below the views (two rows of them, with captions).
+  ImGui::SetNextWindowPos(ImVec2(396, 8.0f + 2.0f * (static_cast<float>(views_.height) + 48.0f) + 24.0f), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Statistics", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   if (ImGui::BeginTable("stats", 9, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
     for (const char* h : {"view", "bytes", "ratio", "Eq.5 Y", "Eq.5 RGB", "image PSNR", "encode s", "cook s", "GPU ms"})
       ImGui::TableSetupColumn(h);
@@ -762,8 +767,10 @@ void EditorPanel::draw_stats() {
 }
 
 void EditorPanel::draw_log() {
-  ImGui::SetNextWindowPos(ImVec2(8, 660), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(760, 240), ImGuiCond_FirstUseEver);
+  // Right of the views (two columns of them).
+  const float right = 396.0f + 2.0f * static_cast<float>(views_.width) + 40.0f;
+  ImGui::SetNextWindowPos(ImVec2(right, 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(560, 400), ImGuiCond_FirstUseEver);
   ImGui::Begin("Experiment log");
   const std::vector<LogEntry>& log = session_.log();
   std::vector<const LogEntry*> rows;
@@ -828,8 +835,8 @@ void EditorPanel::draw_log() {
 }
 
 void EditorPanel::draw_plots() {
-  ImGui::SetNextWindowPos(ImVec2(780, 660), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(560, 280), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(396.0f + 2.0f * static_cast<float>(views_.width) + 40.0f, 416), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(560, 290), ImGuiCond_FirstUseEver);
   ImGui::Begin("Rate-distortion");
   // Eq. 5 PSNR (RGB) of the selected object (or the mean) against coefficients (its LOD levels:
   // each halves t) and against bytes (every encoding in the log), one colour per method.

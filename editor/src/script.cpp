@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "slf/editor/script.h"
 
+#include <cstdio>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -30,6 +31,14 @@ int source_of(const json& v, const fs::path& file, const std::string& where) {
 }
 
 } // namespace
+
+std::optional<std::pair<int, int>> parse_view_size(const std::string& text) {
+  int w = 0, h = 0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &rest) != 2) return std::nullopt;
+  if (w < 16 || h < 16 || w > 4096 || h > 4096) return std::nullopt;
+  return std::pair{w, h};
+}
 
 std::vector<std::string> read_script(const fs::path& file) {
   std::error_code ec;
@@ -81,8 +90,8 @@ void apply_script_step(const std::string& text, const fs::path& file, std::size_
     views_changed = true;
   }
   if (auto j = take("size")) {
-    const auto a = j->is_string() ? cook::parse_angular(j->get<std::string>()) : std::nullopt; // the same WxH grammar
-    if (!a) fail(file, where("size"), fmt::format("must be \"WxH\", not {}", j->dump()));
+    const auto a = j->is_string() ? parse_view_size(j->get<std::string>()) : std::nullopt;
+    if (!a) fail(file, where("size"), fmt::format("must be \"WxH\" with 16..4096 each, not {}", j->dump()));
     v.width = a->first;
     v.height = a->second;
     views_changed = true;

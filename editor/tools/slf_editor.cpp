@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <string>
 #include <thread>
@@ -48,7 +49,7 @@ constexpr const char* kTool = "slf-editor";
 
 struct Options {
   std::string scene, config, work, cache, views = "ceob,cpca,sh,reference", size = "320x240";
-  std::string script, screenshot, stats;
+  std::string script, screenshot, stats, ui_screenshot;
   int reference_spp = 64;
   double debounce = 0.3, timeout = 900.0;
 };
@@ -94,9 +95,10 @@ Setup make_setup(const Options& o, const fs::path& scene) {
   s.session.settings = settings;
   s.session.debounce_seconds = o.debounce;
   s.views.sources = parse_views(o.views);
-  if (std::sscanf(o.size.c_str(), "%dx%d", &s.views.width, &s.views.height) != 2 || s.views.width < 16 || s.views.height < 16 ||
-      s.views.width > 4096 || s.views.height > 4096)
-    throw std::invalid_argument(fmt::format("--size: '{}' is not WxH with 16..4096 each", o.size));
+  const auto size = editor::parse_view_size(o.size);
+  if (!size) throw std::invalid_argument(fmt::format("--size: '{}' is not WxH with 16..4096 each", o.size));
+  s.views.width = size->first;
+  s.views.height = size->second;
   s.reference.scene = scene;
   if (settings.environment) s.reference.import.environment = settings.environment;
   s.reference.width = s.views.width;
@@ -122,6 +124,14 @@ int scripted(const Options& o) {
     return tools::fail(kTool, ExitCode::invalid_arguments, e.what());
   }
   editor::create_headless_imgui();
+  // The panel as a window would show it: ImGui's OpenGL3 backend draws into a framebuffer of
+  // ours (it loads its GL functions itself, through libGL, which glvnd dispatches to this
+  // EGL context).
+  const bool draw_ui = !o.ui_screenshot.empty();
+  if (draw_ui && !ImGui_ImplOpenGL3_Init("#version 450")) {
+    ImGui::DestroyContext();
+    return tools::fail(kTool, ExitCode::internal, "ImGui's OpenGL3 backend cannot start on the headless context");
+  }
   // Every frame; those while anything was still encoding, streaming or rendering; and the
   // busy frames without their view draw (the interface's own time, which a GPU does not change).
   std::vector<double> frame_ms, busy_frame_ms, busy_ui_ms;
@@ -134,6 +144,7 @@ int scripted(const Options& o) {
     auto frame = [&] {
       const auto t0 = Clock::now();
       ImGui::GetIO().DeltaTime = 1.0f / 60.0f;
+      if (draw_ui) ImGui_ImplOpenGL3_NewFrame();
       ImGui::NewFrame();
       const bool busy = !panel.settled();
       panel.draw();
@@ -148,8 +159,13 @@ int scripted(const Options& o) {
     };
     auto settle = [&](const std::string& what) -> bool {
       const auto start = Clock::now();
+      // When each view first showed the current settings' encoding, from the step's start.
+      std::map<std::string, double> on_screen;
       do {
         frame();
+        for (const editor::ViewStats& v : panel.stats())
+          if (v.source != editor::kReferenceView && v.ready && v.current && !on_screen.count(v.name))
+            on_screen[v.name] = std::chrono::duration<double>(Clock::now() - start).count();
         if (tools::cancel_requested()) return false;
         if (std::chrono::duration<double>(Clock::now() - start).count() > o.timeout) {
           status = tools::fail(kTool, ExitCode::internal, fmt::format("{}: not settled after {:.0f} s (--timeout)", what, o.timeout));
@@ -159,11 +175,15 @@ int scripted(const Options& o) {
       for (int i = 0; i < 2; ++i) frame(); // what settled is drawn
       const double s = std::chrono::duration<double>(Clock::now() - start).count();
       std::string line = fmt::format("{}: settled in {:.2f} s", what, s);
+      nlohmann::json shown = nlohmann::json::object();
       for (const editor::ViewStats& v : panel.stats())
-        if (v.source != editor::kReferenceView)
-          line += fmt::format("; {} {:.2f} dB, {} bytes, cook {:.2f} s", v.name, v.psnr_eq5_rgb, v.bytes, v.cook_seconds);
+        if (v.source != editor::kReferenceView) {
+          line += fmt::format("; {} on screen after {:.2f} s ({:.2f} dB, {} bytes, cook {:.2f} s)", v.name, on_screen[v.name], v.psnr_eq5_rgb,
+                              v.bytes, v.cook_seconds);
+          shown[v.name] = on_screen[v.name];
+        }
       fmt::print(stderr, "{}\n", line);
-      step_log.push_back({{"step", what}, {"seconds", s}});
+      step_log.push_back({{"step", what}, {"seconds", s}, {"on_screen_seconds", shown}});
       return true;
     };
     tools::install_cancel_handler();
@@ -188,6 +208,27 @@ int scripted(const Options& o) {
         cook::write_image(o.screenshot, image, cook::image_format_for(o.screenshot), setup.views.exposure);
         fmt::print(stderr, "wrote {} ({}x{})\n", o.screenshot, image.width, image.height);
       }
+      if (ok && status == 0 && draw_ui) {
+        const ImVec2 size = ImGui::GetIO().DisplaySize;
+        auto target = view::RenderTarget::create(static_cast<int>(size.x), static_cast<int>(size.y));
+        if (!target) throw std::runtime_error(target.error());
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui::NewFrame();
+        panel.draw();
+        ImGui::Render();
+        glBindFramebuffer(GL_FRAMEBUFFER, target.value().framebuffer());
+        glViewport(0, 0, target.value().width(), target.value().height());
+        glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        cook::RgbImage ui = target.value().read();
+        // ImGui wrote display values; write_image encodes linear ones, so decode first.
+        for (glm::vec3& p : ui.pixels)
+          for (int c = 0; c < 3; ++c) p[c] = cook::srgb_decode(p[c]);
+        cook::write_image(o.ui_screenshot, ui, cook::image_format_for(o.ui_screenshot));
+        fmt::print(stderr, "wrote {} ({}x{})\n", o.ui_screenshot, ui.width, ui.height);
+      }
       if (!o.stats.empty() && status != static_cast<int>(ExitCode::cancelled)) {
         nlohmann::json doc = nlohmann::json::parse(panel.stats_json());
         auto pct = [](const std::vector<double>& v) {
@@ -209,6 +250,7 @@ int scripted(const Options& o) {
     }
     session.save_state();
   }
+  if (draw_ui) ImGui_ImplOpenGL3_Shutdown();
   ImGui::DestroyContext();
   return status;
 }
@@ -220,7 +262,7 @@ int window(const Options& o) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  GLFWwindow* win = glfwCreateWindow(1600, 1000, "slf-editor", nullptr, nullptr);
+  GLFWwindow* win = glfwCreateWindow(1720, 940, "slf-editor", nullptr, nullptr);
   if (win == nullptr) {
     glfwTerminate();
     return tools::fail(kTool, ExitCode::internal, "no OpenGL 4.5 core window");
@@ -238,6 +280,7 @@ int window(const Options& o) {
   });
   std::string scene = o.scene;
   int status = 0;
+  tools::install_cancel_handler(); // Ctrl-C or SIGTERM closes the window the normal way, saving the state
   while (!glfwWindowShouldClose(win)) {
     std::optional<Setup> setup;
     std::string open_error;
@@ -258,6 +301,7 @@ int window(const Options& o) {
     std::string open_path;
     while (!glfwWindowShouldClose(win) && dropped.empty()) {
       glfwPollEvents();
+      if (tools::cancel_requested()) glfwSetWindowShouldClose(win, 1);
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -311,6 +355,7 @@ int main(int argc, char** argv) {
   app.add_option("--debounce", o.debounce, "Seconds a change waits for the next before it encodes")->check(CLI::Range(0.0, 10.0));
   app.add_option("--script", o.script, "Headless: run these steps (a JSON list; docs/editor.md)");
   app.add_option("--screenshot", o.screenshot, "Headless: save the compare view (.png tone mapped, .pfm/.exr linear)");
+  app.add_option("--ui-screenshot", o.ui_screenshot, "Headless: save the whole panel as ImGui draws it (.png)");
   app.add_option("--stats", o.stats, "Headless: write the per-view statistics and frame times as JSON");
   app.add_option("--timeout", o.timeout, "Headless: fail a step that has not settled after this many seconds")->check(CLI::Range(1.0, 1e6));
   try {
@@ -322,7 +367,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return tools::fail(kTool, ExitCode::invalid_arguments, fmt::format("command line: {}", e.what()));
   }
-  const bool headless = !o.script.empty() || !o.screenshot.empty() || !o.stats.empty();
+  const bool headless = !o.script.empty() || !o.screenshot.empty() || !o.stats.empty() || !o.ui_screenshot.empty();
   if (headless && o.scene.empty()) return tools::fail(kTool, ExitCode::invalid_arguments, "a headless run needs a scene");
   if (!o.scene.empty() && !fs::is_regular_file(o.scene))
     return tools::fail(kTool, ExitCode::invalid_input, fmt::format("{}: no such scene file", o.scene));

@@ -2,7 +2,7 @@
 # Tests of the editor (slf_editor, slf-editor): the session and the comparisons with no UI, the
 # panel through ImGui frames with no backend on the headless GL context, and a scripted run of
 # the app checked against slf-cook.
-add_executable(slf_editor_tests compare_image_test.cpp session_test.cpp editor_panel_test.cpp)
+add_executable(slf_editor_tests compare_image_test.cpp script_test.cpp session_test.cpp editor_panel_test.cpp)
 target_include_directories(slf_editor_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(slf_editor_tests PRIVATE slfkit::editor nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(slf_editor_tests PRIVATE SLF_CONTENT_DIR="${PROJECT_SOURCE_DIR}/content"

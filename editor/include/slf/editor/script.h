@@ -9,6 +9,8 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,9 @@
 #include "slf/editor/session.h"
 
 namespace slf::editor {
+
+// "320x240" -> a view size, 16..4096 pixels each side; nullopt otherwise (--size, "size").
+std::optional<std::pair<int, int>> parse_view_size(const std::string& text);
 
 // Reads the script: a JSON array of objects, at most 1 MiB. Throws cook::CookError
 // (invalid_arguments; io when unreadable) naming the file and the step ("step 3").
