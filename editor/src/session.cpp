@@ -88,7 +88,8 @@ std::optional<ParamIssue> Session::validate(const cook::CookSettings& s) const {
   }
   if (objects_.empty() && s.sparsity)
     if (auto issue = check_object("", SceneObjectInfo{}, 0, std::nullopt, s.sparsity)) return issue;
-  for (const auto& [name, ov] : s.objects) {
+  for (const auto& entry : s.objects) { // no structured binding: clang 14 cannot capture one
+    const std::string& name = entry.first;
     const bool known = objects_.empty() || std::any_of(objects_.begin(), objects_.end(), [&](const SceneObjectInfo& o) { return o.name == name; });
     if (!known) return ParamIssue{"objects." + name, fmt::format("the scene has no object '{}'", name)};
   }
