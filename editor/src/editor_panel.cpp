@@ -768,7 +768,7 @@ void EditorPanel::draw_stats() {
 
 void EditorPanel::draw_log() {
   // Right of the views (two columns of them).
-  const float right = 396.0f + 2.0f * static_cast<float>(views_.width) + 40.0f;
+  const float right = 396.0f + 2.0f * static_cast<float>(views_.width) + 64.0f;
   ImGui::SetNextWindowPos(ImVec2(right, 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(560, 400), ImGuiCond_FirstUseEver);
   ImGui::Begin("Experiment log");
@@ -835,7 +835,7 @@ void EditorPanel::draw_log() {
 }
 
 void EditorPanel::draw_plots() {
-  ImGui::SetNextWindowPos(ImVec2(396.0f + 2.0f * static_cast<float>(views_.width) + 40.0f, 416), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(396.0f + 2.0f * static_cast<float>(views_.width) + 64.0f, 416), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(560, 290), ImGuiCond_FirstUseEver);
   ImGui::Begin("Rate-distortion");
   // Eq. 5 PSNR (RGB) of the selected object (or the mean) against coefficients (its LOD levels:

@@ -262,7 +262,7 @@ int window(const Options& o) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  GLFWwindow* win = glfwCreateWindow(1720, 940, "slf-editor", nullptr, nullptr);
+  GLFWwindow* win = glfwCreateWindow(1740, 860, "slf-editor", nullptr, nullptr);
   if (win == nullptr) {
     glfwTerminate();
     return tools::fail(kTool, ExitCode::internal, "no OpenGL 4.5 core window");

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cluster_cache.h"
 #include "encoding_cache.h"
 #include "slf/cook/trace/embree_scene.h"
 #include "slf/cook/trace/lights.h"
@@ -334,12 +335,32 @@ private:
       const auto object_start = Clock::now();
       // Clusters depend on tau, subsampling and seed only: any job of this object gives them.
       const auto job = std::find_if(jobs_.begin(), jobs_.end(), [&](const Job& j) { return j.object == o; });
-      try {
-        w.clusters = cluster_object(w.raw, job->params, [&](int) { step("cluster", w.samples.name, done, total); });
-      } catch (const std::invalid_argument& e) {
-        object_error(w, e);
+      // The clustering cache first: a change of codec parameters alone keeps the clusters.
+      std::optional<ObjectClusters> cached;
+      RawSlfCacheKey key;
+      std::array<std::size_t, 3> sizes{};
+      if (cached_) {
+        key = detail::cluster_cache_key(w.raw_key, job->params);
+        sizes.fill(w.raw.n); // one id per HRDF, subsampled or not
+        cached = detail::load_clusters(s_.cache_dir, key, sizes, job->params.clusters);
       }
-      ++report_.clusterings;
+      if (cached) {
+        w.clusters = std::move(*cached);
+      } else {
+        try {
+          w.clusters = cluster_object(w.raw, job->params, [&](int) { step("cluster", w.samples.name, done, total); });
+        } catch (const std::invalid_argument& e) {
+          object_error(w, e);
+        }
+        ++report_.clusterings;
+        if (cached_) {
+          try {
+            detail::store_clusters(s_.cache_dir, key, w.clusters);
+          } catch (const std::exception& e) {
+            throw CookError(CookErrorKind::io, s_.cache_dir.string(), "clustering cache", e.what());
+          }
+        }
+      }
       report_.objects[o].cluster_seconds = seconds_since(object_start);
       step("cluster", w.samples.name, ++done, total);
     }

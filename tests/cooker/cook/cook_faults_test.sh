@@ -116,7 +116,7 @@ cmp -s "$out/a.slf" "$work/ref_c/c.slf" || fail "the cook after the kills differ
 # ---- 3. corrupted cache entries ----
 corrupted=0
 for damage in truncate flip empty; do
-  for entry in "$cache"/*.rawslf "$cache"/*.enc.slf; do
+  for entry in "$cache"/*.rawslf "$cache"/*.enc.slf "$cache"/*.clusters; do
     [ -f "$entry" ] || continue
     size=$(stat -c %s "$entry")
     case $damage in

@@ -199,12 +199,33 @@ TEST_F(CookTest, CachesSkipExactlyTheWorkWhoseInputsDidNotChange) {
   EXPECT_TRUE(again.objects[0].cache_hit);
   EXPECT_TRUE(again.objects[0].encodings[0].cache_hit);
 
-  CookSettings codec = s; // codec parameters only: re-encode from the cached RawSlf
+  CookSettings codec = s; // codec parameters only: re-encode from the cached RawSlf and clusters
   codec.sparsity = {5, 3, 3};
   const CookReport recode = cook_scene(codec);
   EXPECT_EQ(recode.bakes, 0u);
   EXPECT_EQ(recode.encodes, 2u);
-  EXPECT_EQ(recode.clusterings, 2u);
+  EXPECT_EQ(recode.clusterings, 0u);
+  // ... and the same bytes as a cook that clustered afresh.
+  CookSettings fresh = codec;
+  fresh.cache_dir.clear();
+  fresh.output_dir = dir_ / "fresh";
+  const CookReport clustered = cook_scene(fresh);
+  EXPECT_EQ(clustered.clusterings, 2u);
+  EXPECT_EQ(bytes_of(dir_ / "out" / "scene.slf"), bytes_of(dir_ / "fresh" / "scene.slf"));
+
+  CookSettings tau = s; // tau: re-cluster
+  tau.clusters = 2;
+  EXPECT_EQ(cook_scene(tau).clusterings, 2u);
+  // A damaged clustering entry is a miss, never an error or wrong clusters.
+  for (const auto& e : fs::directory_iterator(dir_ / "cache"))
+    if (e.path().extension() == ".clusters") {
+      std::fstream f(e.path(), std::ios::in | std::ios::out | std::ios::binary);
+      f.seekp(20);
+      f.put('\x7f');
+    }
+  codec.sparsity = {4, 2, 2}; // not encoded yet: it needs the clusters
+  const CookReport damaged = cook_scene(codec);
+  EXPECT_EQ(damaged.clusterings, 2u);
 
   CookSettings one = s; // a per-object override touches only that object
   one.objects["Floor"].exemplars = 2;

@@ -97,27 +97,33 @@ SparseS sparsify(const Mat& p, std::uint32_t t) {
   const int rows = static_cast<int>(p.rows()), cols = static_cast<int>(p.cols());
   const int count = rows * cols;
   const int keep = std::min<int>(static_cast<int>(t), count);
-  thread_local std::vector<float> magnitude, scratch;
+  thread_local std::vector<float> magnitude;
   thread_local std::vector<int> order;
   magnitude.resize(static_cast<std::size_t>(count));
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) magnitude[static_cast<std::size_t>(r * cols + c)] = static_cast<float>(std::abs(p(r, c)));
-  // The keep-th largest magnitude by selection on a contiguous copy, then one ordered scan:
-  // everything above it, then ties at it in position order, so ties keep lower positions.
-  order.clear();
-  if (keep > 0) {
-    scratch.assign(magnitude.begin(), magnitude.end());
-    std::nth_element(scratch.begin(), scratch.begin() + (keep - 1), scratch.end(), std::greater<>());
-    const float threshold = scratch[static_cast<std::size_t>(keep - 1)];
-    for (int f = 0; f < count; ++f)
-      if (magnitude[static_cast<std::size_t>(f)] > threshold) order.push_back(f);
-    for (int f = 0; f < count && static_cast<int>(order.size()) < keep; ++f)
-      if (magnitude[static_cast<std::size_t>(f)] == threshold) order.push_back(f);
-  }
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
+  // The top `keep` under (magnitude descending, position ascending), by one scan with a heap
+  // whose root is the weakest kept entry: a few comparisons per entry where t << m1 m2 (this
+  // runs n k times per training sweep). The same set and order as selecting by the keep-th
+  // largest magnitude and breaking ties by position.
+  const auto stronger = [&](int a, int b) {
     const float ma = magnitude[static_cast<std::size_t>(a)], mb = magnitude[static_cast<std::size_t>(b)];
     return ma != mb ? ma > mb : a < b;
-  });
+  };
+  order.clear();
+  if (keep > 0) {
+    for (int f = 0; f < count; ++f) {
+      if (static_cast<int>(order.size()) < keep) {
+        order.push_back(f);
+        std::push_heap(order.begin(), order.end(), stronger);
+      } else if (stronger(f, order.front())) {
+        std::pop_heap(order.begin(), order.end(), stronger);
+        order.back() = f;
+        std::push_heap(order.begin(), order.end(), stronger);
+      }
+    }
+  }
+  std::sort(order.begin(), order.end(), stronger);
   SparseS s;
   s.row.resize(static_cast<std::size_t>(keep));
   s.col.resize(static_cast<std::size_t>(keep));

@@ -8,7 +8,7 @@
 
 namespace slf::editor {
 
-inline ImGuiContext* create_headless_imgui(float width = 1720.0f, float height = 940.0f) {
+inline ImGuiContext* create_headless_imgui(float width = 1740.0f, float height = 860.0f) {
   ImGuiContext* context = ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;
