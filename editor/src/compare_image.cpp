@@ -45,30 +45,43 @@ glm::vec3 heat_colour(float t) {
   return c;
 }
 
-HeatMap heat_map(const cook::RgbImage& image, const cook::RgbImage& reference, float scale) {
-  require_same_size(image, reference, "heat_map");
-  HeatMap h;
+namespace {
+
+std::vector<float> luminance_errors(const cook::RgbImage& image, const cook::RgbImage& reference) {
   std::vector<float> err(image.pixels.size());
   for (std::size_t i = 0; i < err.size(); ++i) {
     const float e = std::abs(luminance(image.pixels[i]) - luminance(reference.pixels[i]));
     err[i] = std::isfinite(e) ? e : INFINITY;
+  }
+  return err;
+}
+
+// The 99th percentile of the finite errors, not the largest: a light's silhouette or one
+// firefly of the reference would otherwise take the whole scale and paint everything else dark
+// blue. The largest where that is 0.
+float percentile_scale(std::vector<float> err) {
+  std::erase_if(err, [](float e) { return !std::isfinite(e); });
+  if (err.empty()) return 0.0f;
+  const float largest = *std::max_element(err.begin(), err.end());
+  const auto at = std::min(err.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(err.size())));
+  std::nth_element(err.begin(), err.begin() + static_cast<std::ptrdiff_t>(at), err.end());
+  return err[at] > 0.0f ? err[at] : largest;
+}
+
+} // namespace
+
+float automatic_heat_scale(const cook::RgbImage& image, const cook::RgbImage& reference) {
+  require_same_size(image, reference, "automatic_heat_scale");
+  return percentile_scale(luminance_errors(image, reference));
+}
+
+HeatMap heat_map(const cook::RgbImage& image, const cook::RgbImage& reference, float scale) {
+  require_same_size(image, reference, "heat_map");
+  HeatMap h;
+  const std::vector<float> err = luminance_errors(image, reference);
+  for (float e : err)
     if (std::isfinite(e)) h.max_error = std::max(h.max_error, e);
-  }
-  if (scale > 0.0f) {
-    h.scale = scale;
-  } else {
-    // The 99th percentile, not the largest: a light's silhouette or one firefly of the reference
-    // would otherwise take the whole scale and paint everything else dark blue.
-    std::vector<float> finite;
-    for (float e : err)
-      if (std::isfinite(e)) finite.push_back(e);
-    if (!finite.empty()) {
-      const auto at = std::min(finite.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(finite.size())));
-      std::nth_element(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(at), finite.end());
-      h.scale = finite[at];
-    }
-    if (!(h.scale > 0.0f)) h.scale = h.max_error;
-  }
+  h.scale = scale > 0.0f ? scale : percentile_scale(err);
   h.image = {image.width, image.height, std::vector<glm::vec3>(err.size())};
   for (std::size_t i = 0; i < err.size(); ++i) h.image.pixels[i] = heat_colour(h.scale > 0.0f ? err[i] / h.scale : 0.0f);
   return h;

@@ -59,6 +59,7 @@ struct EditorPanel::View {
   double gpu_ms = 0.0;
   double image_psnr = std::numeric_limits<double>::quiet_NaN(); // against the reference it was compared with
   float heat_scale = 0.0f;                                        // the scale its heat map used
+  float own_heat_scale = 0.0f;                                    // automatic_heat_scale of its image
   ~View() {
     if (texture) glDeleteTextures(1, &texture);
     if (query) glDeleteQueries(1, &query);
@@ -230,10 +231,24 @@ void EditorPanel::refresh_shown(View& v) {
     if (views_.error == ErrorView::difference) {
       v.shown = abs_difference(v.image, reference_image_.image, views_.gain);
     } else {
-      HeatMap h = heat_map(v.image, reference_image_.image, views_.heat_scale);
+      // One scale for every view (given, else the largest view's own), so colours compare;
+      // a view whose new image raises it redraws the others' maps (CPU work, no GL draw).
+      v.own_heat_scale = automatic_heat_scale(v.image, reference_image_.image);
+      float scale = views_.heat_scale;
+      if (scale <= 0.0f)
+        for (const auto& o : slots_)
+          if (o->source != kReferenceView) scale = std::max(scale, o->own_heat_scale);
+      HeatMap h = heat_map(v.image, reference_image_.image, scale);
       v.shown = std::move(h.image);
       v.heat_scale = h.scale;
       exposure = 0.0f; // the scale's colours as they are
+      if (!reshowing_)
+        for (auto& o : slots_)
+          if (o.get() != &v && o->source != kReferenceView && !o->image.pixels.empty() && o->heat_scale != h.scale) {
+            reshowing_ = true;
+            refresh_shown(*o);
+            reshowing_ = false;
+          }
     }
   } else {
     v.shown = v.image;
@@ -588,7 +603,7 @@ void EditorPanel::draw_controls() {
   changed |= ImGui::RadioButton("heat map", &error, 2);
   v.error = static_cast<ErrorView>(error);
   if (v.error == ErrorView::difference) changed |= ImGui::SliderFloat("gain", &v.gain, 1.0f, 100.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
-  if (v.error == ErrorView::heat_map) changed |= ImGui::InputFloat("scale (0: largest)", &v.heat_scale);
+  if (v.error == ErrorView::heat_map) changed |= ImGui::InputFloat("scale (0: automatic)", &v.heat_scale);
   changed |= ImGui::SliderFloat("exposure", &v.exposure, -6.0f, 6.0f);
   changed |= ImGui::Checkbox("wipe", &v.wipe);
   if (v.wipe) {
@@ -684,7 +699,7 @@ void EditorPanel::draw_views() {
     float scale = views_.heat_scale;
     if (scale <= 0.0f)
       for (const auto& s : slots_)
-        if (s->source != kReferenceView) scale = std::max(scale, s->heat_scale);
+        if (s->source != kReferenceView) scale = std::max(scale, s->heat_scale);  // all equal: one scale
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const ImVec2 at = ImGui::GetCursorScreenPos();
     for (int i = 0; i < 64; ++i) {

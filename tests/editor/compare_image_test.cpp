@@ -50,6 +50,7 @@ TEST(CompareImage, HeatMapAutomaticScaleIgnoresTheTopPercent) {
   for (int x = 0; x < 5; ++x) img.at(x, 0) = glm::vec3(50.0f); // a light's silhouette
   const HeatMap h = heat_map(img, ref);
   EXPECT_NEAR(h.scale, 0.1f, 1e-6f);
+  EXPECT_EQ(automatic_heat_scale(img, ref), h.scale);
   EXPECT_NEAR(h.max_error, 50.0f, 1e-4f);
   EXPECT_EQ(h.image.at(500, 0), heat_colour(1.0f)); // the common error is the top, not dark blue
   // All equal: the scale is that error; none: the scale is 0 and every pixel the bottom colour.

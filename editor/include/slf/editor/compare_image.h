@@ -25,6 +25,10 @@ struct HeatMap {
 // of the image's errors (a light's silhouette or a firefly does not take the whole scale; the
 // top 1% is red). Same size required.
 HeatMap heat_map(const cook::RgbImage& image, const cook::RgbImage& reference, float scale = 0.0f);
+// The scale heat_map takes when given none: the 99th percentile of the luminance errors (the
+// largest where that is 0). The panel puts every view on the largest of theirs, so that colours
+// compare across views.
+float automatic_heat_scale(const cook::RgbImage& image, const cook::RgbImage& reference);
 // The colour (linear RGB) of `t` in [0, 1] on the heat map's scale; clamped outside.
 glm::vec3 heat_colour(float t);
 

@@ -47,7 +47,7 @@ struct ViewSettings {
   int width = 320, height = 240;            // pixels per view
   ErrorView error = ErrorView::off;         // for every method view, against the reference
   float gain = 8.0f;                        // difference view
-  float heat_scale = 0.0f;                  // heat map: the error at the top of the scale; 0: the largest
+  float heat_scale = 0.0f;                  // heat map: the error at the top of the scale; 0: automatic (compare_image.h), shared by the views
   bool wipe = false;                        // the compare view is view wipe_left | view wipe_right
   int wipe_left = 0, wipe_right = 1;
   float wipe_x = 0.5f;
@@ -162,6 +162,7 @@ private:
   std::string save_message_;
   CookJob cook_job_;
   bool dragging_ = false;
+  bool reshowing_ = false; // refresh_shown is redrawing the other views' heat maps
   int log_sort_column_ = 0;
   bool log_sort_ascending_ = true;
 };
