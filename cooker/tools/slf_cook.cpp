@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> sparsity;
   std::size_t clusters = 0;
   std::uint32_t exemplars = 0;
-  double epsilon = 0.0;
+  double epsilon = 0.0, train_fraction = 0.5;
   int resolution = 0, spp = 0, lod_levels = 0, threads = 0;
   std::uint64_t seed = 0;
   bool quiet = false, chroma = false, no_gltf = false;
@@ -108,6 +108,7 @@ int main(int argc, char** argv) {
   app.add_option("--exemplars", exemplars, "k: CEOB exemplar pairs, K-SVD atoms");
   app.add_option("--sparsity", sparsity, "t per plane Y,Cb,Cr")->delimiter(',')->expected(3);
   app.add_option("--error", epsilon, "CEOB epsilon (per-HRDF RMSE <= epsilon * peak)");
+  app.add_option("--train-fraction", train_fraction, "CEOB: fraction of each cluster its exemplars train on, (0, 1]");
   app.add_option("--angular", angular, "HRDF resolution m1xm2 (default 32x16)");
   app.add_option("--resolution", resolution, "Texels per side of each object's grid");
   app.add_option("--spp", spp, "Incident samples per point");
@@ -152,6 +153,7 @@ int main(int argc, char** argv) {
     if (given("--exemplars")) s.exemplars = exemplars;
     if (given("--sparsity")) s.sparsity = {sparsity[0], sparsity[1], sparsity[2]};
     if (given("--error")) s.epsilon = epsilon;
+    if (given("--train-fraction")) s.train_fraction = train_fraction;
     if (given("--angular")) {
       const auto a = parse_angular(angular);
       if (!a) throw CookError(CookErrorKind::invalid_arguments, "command line", "--angular",

@@ -508,6 +508,8 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
   show_issue("error");
 
   if (!ov) {
+    if (ImGui::InputDouble("training fraction (CEOB)", &draft.train_fraction, 0.05, 0.1, "%.2f")) changed = true;
+    show_issue("train_fraction");
     changed |= ImGui::Checkbox("chroma at half angular resolution", &draft.chroma_subsample);
     show_issue("chroma_subsample");
   } else if (ImGui::Button("Clear this object's overrides")) {
@@ -562,7 +564,8 @@ void EditorPanel::draw_controls() {
   }
   cook::CookSettings d = draft_;
   if (edit_draft(d)) edit(d);
-  if (issue_ && !issue_for("clusters") && !issue_for("exemplars") && !issue_for("sparsity") && !issue_for("error"))
+  if (issue_ && !issue_for("clusters") && !issue_for("exemplars") && !issue_for("sparsity") && !issue_for("error") &&
+      !issue_for("train_fraction"))
     message(fmt::format("{}: {}", issue_->key, issue_->message), true);
 
   ImGui::BeginDisabled(!session_.can_undo());

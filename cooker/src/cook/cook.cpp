@@ -79,6 +79,8 @@ ObjectEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o,
                        .default_t = kDefaultSparsity[plane],
                        .epsilon = o.epsilon});
     c.storage_fp16 = true;
+    // Only CEOB trains on a sample; the other methods keep their default, and so their cache keys.
+    if (method == Method::ceob) c.train_fraction = s.train_fraction;
     p.planes[plane].subsample_2x = plane > 0 && s.chroma_subsample;
   }
   return p;
@@ -119,6 +121,8 @@ void check_cook_values(const CookSettings& s) {
   if (s.exemplars) in_range<std::uint32_t>("exemplars", *s.exemplars, 1, kMaxExemplars);
   if (s.sparsity) check_sparsity("sparsity", *s.sparsity);
   if (!(s.epsilon >= 0.0 && s.epsilon <= 1.0)) bad_setting("error", fmt::format("{} is out of range [0, 1]", s.epsilon));
+  if (!(s.train_fraction > 0.0 && s.train_fraction <= 1.0))
+    bad_setting("train_fraction", fmt::format("{} is out of range (0, 1]", s.train_fraction));
   in_range("lod_levels", s.lod_levels, 1, kMaxLodLevels);
   in_range("angular", s.bake.m1, 1, kMaxAngular);
   in_range("angular", s.bake.m2, 1, kMaxAngular);

@@ -174,6 +174,7 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
   if (auto v = r.integer<std::uint32_t>("exemplars")) s.exemplars = *v;
   if (auto v = r.sparsity("sparsity")) s.sparsity = *v;
   if (auto v = r.number("error")) s.epsilon = *v;
+  if (auto v = r.number("train_fraction")) s.train_fraction = *v;
   if (auto v = r.string("angular")) {
     const auto a = parse_angular(*v);
     if (!a) r.fail("angular", fmt::format("'{}' is not m1xm2 with 1..{} each", *v, kMaxAngular));
@@ -253,6 +254,7 @@ std::string cook_config_json(const CookSettings& s, const fs::path& config_dir, 
   if (s.exemplars) doc["exemplars"] = *s.exemplars;
   if (s.sparsity) doc["sparsity"] = sparsity_json(*s.sparsity);
   doc["error"] = s.epsilon;
+  doc["train_fraction"] = s.train_fraction;
   doc["angular"] = fmt::format("{}x{}", s.bake.m1, s.bake.m2);
   doc["resolution"] = s.placement.resolution;
   doc["spp"] = s.bake.incident_samples;

@@ -25,7 +25,7 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
   CookSettings s;
   CookCliConfig cli;
   apply_cook_config(R"({
-    "method": ["cpca", "sh"], "clusters": 5, "exemplars": 7, "sparsity": [9, 5, 3], "error": 0.01,
+    "method": ["cpca", "sh"], "clusters": 5, "exemplars": 7, "sparsity": [9, 5, 3], "error": 0.01, "train_fraction": 0.25,
     "angular": "16x8", "resolution": 20, "spp": 33, "lod_levels": 3, "chroma_subsample": true,
     "placement": "vertex", "environment": [0.5, 1, 2], "seed": 99, "threads": 2,
     "cache": "cache", "output": "/abs/out", "report": "r.json", "quiet": true,
@@ -37,6 +37,7 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
   EXPECT_EQ(s.exemplars, 7u);
   EXPECT_EQ(s.sparsity, (std::array<std::uint32_t, 3>{9, 5, 3}));
   EXPECT_EQ(s.epsilon, 0.01);
+  EXPECT_EQ(s.train_fraction, 0.25);
   EXPECT_EQ(s.bake.m1, 16);
   EXPECT_EQ(s.bake.m2, 8);
   EXPECT_EQ(s.placement.resolution, 20);
@@ -93,6 +94,7 @@ TEST(CookConfig, MistakesNameTheFileAndTheKey) {
       {R"({"sparsity": [32, 16]})", "sparsity", "needs 3 values"},
       {R"({"sparsity": [32, 0, 16]})", "sparsity[1]", "out of range"},
       {R"({"error": 2})", "error", "out of range"},
+      {R"({"train_fraction": 0})", "train_fraction", "out of range (0, 1]"},
       {R"({"angular": "32*16"})", "angular", "is not m1xm2"},
       {R"({"angular": "0x16"})", "angular", "is not m1xm2"},
       {R"({"method": "jpeg"})", "method", "unknown method 'jpeg'"},
@@ -134,6 +136,7 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   s.exemplars = 11;
   s.sparsity = std::array<std::uint32_t, 3>{24, 12, 6};
   s.epsilon = 0.0123456789;
+  s.train_fraction = 0.3;
   s.bake.m1 = 16;
   s.bake.m2 = 8;
   s.placement.resolution = 40;
@@ -141,8 +144,9 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   s.bake.incident_samples = 77;
   s.lod_levels = 3;
   s.chroma_subsample = true;
-  s.environment.emplace();
-  s.environment->color = glm::vec3(0.1f, 0.25f, 3.0f);
+  ImportOptions::EnvironmentOverride environment;
+  environment.color = glm::vec3(0.1f, 0.25f, 3.0f);
+  s.environment = environment;
   s.seed = 12345678901ull;
   s.cache_dir = "/cfg/cache";
   s.objects["Floor"].resolution = 12;
@@ -167,6 +171,7 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   EXPECT_EQ(back.exemplars, s.exemplars);
   EXPECT_EQ(back.sparsity, s.sparsity);
   EXPECT_EQ(back.epsilon, s.epsilon); // exactly: the JSON number is the shortest round-trip form
+  EXPECT_EQ(back.train_fraction, 0.3);
   EXPECT_EQ(back.bake.m1, 16);
   EXPECT_EQ(back.bake.m2, 8);
   EXPECT_EQ(back.placement.resolution, 40);

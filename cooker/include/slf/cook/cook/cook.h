@@ -59,6 +59,9 @@ struct CookSettings {
   // K-SVD's t is then at most a given k).
   std::optional<std::array<std::uint32_t, 3>> sparsity;
   double epsilon = 0.0;                               // CEOB error threshold (docs/codecs.md)
+  // CEOB: the fraction of each cluster it trains its exemplars on, in (0, 1] (ceob.h: at least
+  // k HRDFs); every HRDF is then encoded. Smaller trains faster at some cost in quality.
+  double train_fraction = 0.5;
   bool chroma_subsample = false;                      // encode Cb, Cr at half angular resolution
   int lod_levels = 4;                                 // LOD levels measured and advertised, >= 1
   PlacementOptions placement;                         // resolution_overrides come from `objects`
