@@ -51,7 +51,7 @@ struct Options {
   std::string scene, config, work, cache, views = "ceob,cpca,sh,reference", size = "320x240";
   std::string script, screenshot, stats, ui_screenshot;
   int reference_spp = 64;
-  double debounce = 0.3, timeout = 900.0;
+  double debounce = 0.3, timeout = 900.0, quit_after = 0.0;
 };
 
 // Where a scene's encodings live between runs: $XDG_CACHE_HOME/slfkit/editor/<stem>-<hash>.
@@ -280,6 +280,8 @@ int window(const Options& o) {
   });
   std::string scene = o.scene;
   int status = 0;
+  const auto opened = Clock::now();
+  std::uint64_t frames = 0;
   tools::install_cancel_handler(); // Ctrl-C or SIGTERM closes the window the normal way, saving the state
   while (!glfwWindowShouldClose(win)) {
     std::optional<Setup> setup;
@@ -302,6 +304,9 @@ int window(const Options& o) {
     while (!glfwWindowShouldClose(win) && dropped.empty()) {
       glfwPollEvents();
       if (tools::cancel_requested()) glfwSetWindowShouldClose(win, 1);
+      if (o.quit_after > 0.0 && std::chrono::duration<double>(Clock::now() - opened).count() > o.quit_after)
+        glfwSetWindowShouldClose(win, 1);
+      ++frames;
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -335,6 +340,7 @@ int window(const Options& o) {
   ImGui::DestroyContext();
   glfwDestroyWindow(win);
   glfwTerminate();
+  fmt::print(stderr, "{}: closed after {} frames\n", kTool, frames);
   return status;
 }
 
@@ -357,6 +363,8 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", o.screenshot, "Headless: save the compare view (.png tone mapped, .pfm/.exr linear)");
   app.add_option("--ui-screenshot", o.ui_screenshot, "Headless: save the whole panel as ImGui draws it (.png)");
   app.add_option("--stats", o.stats, "Headless: write the per-view statistics and frame times as JSON");
+  app.add_option("--quit-after", o.quit_after, "Window: close after this many seconds, as if the user had (0: never)")
+      ->check(CLI::Range(0.0, 1e6));
   app.add_option("--timeout", o.timeout, "Headless: fail a step that has not settled after this many seconds")->check(CLI::Range(1.0, 1e6));
   try {
     app.parse(argc, argv);

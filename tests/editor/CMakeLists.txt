@@ -16,3 +16,7 @@ add_test(NAME slf_editor_cli COMMAND ${CMAKE_COMMAND}
   -DSCENE=${PROJECT_SOURCE_DIR}/content/fig4_sphere/fig4_alpha_0_05.gltf -DRUN_STEP=${PROJECT_SOURCE_DIR}/tests/cmake/run_step.cmake
   -P ${CMAKE_CURRENT_SOURCE_DIR}/slf_editor_cli_test.cmake)
 set_tests_properties(slf_editor_cli PROPERTIES LABELS "cli;gl" TIMEOUT 600)
+
+add_test(NAME slf_editor_window COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slf_editor_window_test.sh $<TARGET_FILE:slf-editor>
+  ${PROJECT_SOURCE_DIR}/content/fig4_sphere/fig4_alpha_0_05.gltf ${CMAKE_CURRENT_BINARY_DIR}/slf_editor_window)
+set_tests_properties(slf_editor_window PROPERTIES LABELS "cli;gl" TIMEOUT 300)
