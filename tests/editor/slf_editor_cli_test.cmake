@@ -95,6 +95,16 @@ foreach(m 0 1 2)
   message(STATUS "slf_editor_cli: ${method}: ${editor_bytes} bytes in the editor and in slf-cook")
 endforeach()
 
+# A cooked glTF opens like its source (it is a complete scene) and gives the same encodings.
+run("open the cooked glTF" ${SLF_EDITOR} ${WORK_DIR}/cooked/fig4_alpha_0_05.cpca.gltf --config ${WORK_DIR}/work/editor-state.json
+    --work ${WORK_DIR}/cooked-work --views cpca --size 32x32 --reference-spp 1 --stats ${WORK_DIR}/cooked-stats.json)
+file(READ ${WORK_DIR}/cooked-stats.json cooked_stats)
+string(JSON cooked_bytes GET "${cooked_stats}" views 0 bytes)
+string(JSON source_bytes GET "${stats}" views 1 bytes)
+if(NOT cooked_bytes EQUAL source_bytes)
+  message(FATAL_ERROR "slf_editor_cli: the cooked glTF encodes to ${cooked_bytes} bytes of CPCA, its source to ${source_bytes}")
+endif()
+
 # An invalid step: exit 2, naming the script, the step and the key; no screenshot written.
 file(WRITE ${WORK_DIR}/bad.json [=[ [ { "views": ["cpca"] }, { "clusters": 0 } ] ]=])
 execute_process(COMMAND ${SLF_EDITOR} ${SCENE} --config ${WORK_DIR}/cook.json --work ${WORK_DIR}/work --views cpca --size 32x32
