@@ -13,7 +13,6 @@
 #include <imgui_stdlib.h>
 #include <nlohmann/json.hpp>
 
-#include "slf/cook/cook/cook_config.h"
 #include "slf/cook/render/image_compare.h"
 #include "slf/editor/compare_image.h"
 #include "slf/gl/material.h"
@@ -293,12 +292,7 @@ bool EditorPanel::settled() const {
 
 std::vector<ViewStats> EditorPanel::stats() const {
   std::vector<ViewStats> out;
-  const std::string current = cook::cook_config_json([&] {
-    cook::CookSettings s = session_.settings();
-    s.methods.clear();
-    s.cache_dir.clear();
-    return s;
-  }(), {});
+  const std::string& current = session_.settings_fingerprint();
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     const View& v = *slots_[i];
     ViewStats s;

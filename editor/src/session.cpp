@@ -38,6 +38,7 @@ Session::Session(SessionOptions options) : options_(std::move(options)) {
   settings_.methods = options_.methods;
   fs::create_directories(options_.work_dir);
   if (settings_.cache_dir.empty()) settings_.cache_dir = options_.work_dir / "cache";
+  fingerprint_ = fingerprint(settings_);
   worker_ = std::make_unique<EncodeWorker>(WorkerOptions{options_.work_dir, options_.before_cook});
   due_ = Clock::now();
   flush();
@@ -103,7 +104,7 @@ std::optional<ParamIssue> Session::propose(const cook::CookSettings& proposed, C
   s.output_dir.clear();
   if (s.cache_dir.empty()) s.cache_dir = settings_.cache_dir;
   if (auto issue = validate(s)) return issue;
-  if (fingerprint(s) == fingerprint(settings_)) return std::nullopt;
+  if (fingerprint(s) == fingerprint_) return std::nullopt;
   undo_.push_back(settings_);
   redo_.clear();
   make_current(std::move(s), now);
@@ -138,13 +139,14 @@ void Session::set_methods(std::vector<Method> methods, Clock::time_point now) {
 void Session::make_current(cook::CookSettings s, Clock::time_point now) {
   s.methods = options_.methods;
   settings_ = std::move(s);
+  fingerprint_ = fingerprint(settings_);
   schedule(now);
 }
 
 void Session::schedule(Clock::time_point now) {
   // Methods whose encoding of these settings is in the log need no encode: show it now.
   due_ = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.debounce_seconds));
-  const std::string f = fingerprint(settings_);
+  const std::string& f = fingerprint_;
   for (Method m : options_.methods)
     for (auto it = log_.rbegin(); it != log_.rend(); ++it)
       if (it->encoding.method == m && it->fingerprint == f) {
@@ -164,10 +166,10 @@ void Session::cancel() {
   cancelled_ = true;
 }
 
-void Session::flush(Clock::time_point now) {
+void Session::flush() {
   if (!due_) return;
   due_.reset();
-  const std::string f = fingerprint(settings_);
+  const std::string& f = fingerprint_;
   std::vector<Method> missing;
   for (Method m : options_.methods) {
     const LogEntry* e = current(m);
@@ -182,11 +184,10 @@ void Session::flush(Clock::time_point now) {
     return cost(a) < cost(b);
   });
   worker_->submit(generation_, settings_, std::move(missing));
-  (void)now;
 }
 
 bool Session::tick(Clock::time_point now) {
-  if (due_ && now >= *due_) flush(now);
+  if (due_ && now >= *due_) flush();
   bool changed = false;
   for (Encoding& e : worker_->take_results()) {
     if (e.generation != generation_) continue; // stale: a newer change is pending
@@ -244,7 +245,7 @@ const LogEntry* Session::current(Method m) const {
 
 bool Session::settled() const {
   if (due_ || !worker_->idle()) return false;
-  const std::string f = fingerprint(settings_);
+  const std::string& f = fingerprint_;
   return std::all_of(options_.methods.begin(), options_.methods.end(), [&](Method m) {
     const LogEntry* e = current(m);
     return e != nullptr && e->fingerprint == f;
@@ -257,7 +258,7 @@ bool Session::restore(std::uint64_t id, Clock::time_point now) {
   cook::CookSettings s = it->encoding.settings;
   s.output_dir.clear();
   const Method m = it->encoding.method;
-  if (fingerprint(s) != fingerprint(settings_)) {
+  if (fingerprint(s) != fingerprint_) {
     undo_.push_back(settings_);
     redo_.clear();
     make_current(std::move(s), now);

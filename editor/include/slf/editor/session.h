@@ -87,7 +87,7 @@ public:
   // into the log. Returns true when a current encoding changed (the views must reload).
   bool tick(Clock::time_point now = Clock::now());
   // Submits a scheduled change now, skipping the rest of its debounce.
-  void flush(Clock::time_point now = Clock::now());
+  void flush();
   // Stops the encode running (the bake too) and the one scheduled; the views keep what they
   // show. The next change encodes again.
   void cancel();
@@ -107,6 +107,9 @@ public:
   const std::vector<EncodeFailure>& failures() const { return failures_; }
   const std::vector<SceneObjectInfo>& objects() const { return objects_; }
   std::uint64_t generation() const { return generation_; }
+  // What identifies the current settings' encodings: the settings that change the bytes, as
+  // config text (LogEntry::fingerprint of an encoding of them). Kept, not recomputed per call.
+  const std::string& settings_fingerprint() const { return fingerprint_; }
   // Encodes the cooker started for the current settings so far (0: every method came from the log).
   std::size_t encodes_submitted() const { return submitted_; }
 
@@ -128,6 +131,7 @@ private:
 
   SessionOptions options_;
   cook::CookSettings settings_;
+  std::string fingerprint_; // fingerprint(settings_)
   std::vector<cook::CookSettings> undo_, redo_;
   std::optional<Clock::time_point> due_; // when a scheduled change encodes
   std::uint64_t generation_ = 0;
