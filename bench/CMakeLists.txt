@@ -30,3 +30,10 @@ target_compile_options(slf-format-bench PRIVATE -Wno-conversion -Wno-shadow)
 add_executable(slf-gpu-bench gpu_bench.cpp)
 target_link_libraries(slf-gpu-bench PRIVATE slfkit::view CLI11::CLI11 fmt::fmt)
 slf_target_defaults(slf-gpu-bench)
+
+# slf-ceob-bench: CEOB training per cluster (levels, sweeps, seconds) and the object's encode
+# time, bytes and PSNR on a baked RawSlf (docs/codecs.md, "Training, measured").
+add_executable(slf-ceob-bench ceob_bench.cpp)
+target_link_libraries(slf-ceob-bench PRIVATE slfkit::cooker CLI11::CLI11 fmt::fmt)
+slf_target_defaults(slf-ceob-bench)
+target_compile_options(slf-ceob-bench PRIVATE -Wno-conversion -Wno-shadow)

@@ -55,6 +55,23 @@ void print_report(const CookReport& report) {
   if (fewer)
     fmt::print("* fewer exemplars/components/atoms than requested: no cluster of the plane needed more "
                "(near-constant or repeated HRDFs)\n");
+  // The target mode: what each search chose, in how many trials.
+  bool target_header = false;
+  for (const CookObjectReport& o : report.objects)
+    for (const auto& e : o.encodings) {
+      if (!e.target) continue;
+      if (!target_header) {
+        fmt::print("\ntarget (searched: CEOB epsilon, the other methods t)\n");
+        target_header = true;
+      }
+      const auto& t = *e.target;
+      const std::string asked = t.asked.kind == QualityTarget::Kind::psnr ? fmt::format("PSNR >= {} dB", t.asked.value)
+                                                                          : fmt::format("<= {} bytes", t.asked.value);
+      const std::string chosen = e.method == Method::ceob ? fmt::format("error {:.6g}", e.epsilon)
+                                                          : fmt::format("t {}/{}/{}", e.sparsity[0], e.sparsity[1], e.sparsity[2]);
+      fmt::print("{:<20} {:<5} {:<20} {:<22} {:>9.2f} dB {:>10} bytes  {} trials{}\n", o.name, method_name(e.method), asked,
+                 chosen, e.rgb.psnr_eq5, e.total_bytes(), t.trials.size(), t.met ? "" : "  NOT MET");
+    }
   // LOD: what a streamer shows after each halving of the coefficients (RGB PSNR, Eq. 5).
   bool header = false;
   for (const CookObjectReport& o : report.objects)
@@ -95,7 +112,8 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> sparsity;
   std::size_t clusters = 0;
   std::uint32_t exemplars = 0;
-  double epsilon = 0.0, train_fraction = 0.5;
+  double epsilon = 0.0, train_fraction = 0.5, target_psnr = 0.0;
+  std::uint64_t budget = 0;
   int resolution = 0, spp = 0, lod_levels = 0, threads = 0;
   std::uint64_t seed = 0;
   bool quiet = false, chroma = false, no_gltf = false;
@@ -108,6 +126,10 @@ int main(int argc, char** argv) {
   app.add_option("--exemplars", exemplars, "k: CEOB exemplar pairs, K-SVD atoms");
   app.add_option("--sparsity", sparsity, "t per plane Y,Cb,Cr")->delimiter(',')->expected(3);
   app.add_option("--error", epsilon, "CEOB epsilon (per-HRDF RMSE <= epsilon * peak)");
+  auto* target_flag = app.add_option("--target-psnr", target_psnr,
+                                     "Target mode: search CEOB's epsilon (the others' t) for an RGB Eq. 5 PSNR of at least DB per object");
+  app.add_option("--budget", budget, "Target mode: search epsilon (or t) for at most BYTES per object's encoding")
+      ->excludes(target_flag);
   app.add_option("--train-fraction", train_fraction, "CEOB: fraction of each cluster its exemplars train on, (0, 1]");
   app.add_option("--angular", angular, "HRDF resolution m1xm2 (default 32x16)");
   app.add_option("--resolution", resolution, "Texels per side of each object's grid");
@@ -154,6 +176,10 @@ int main(int argc, char** argv) {
     if (given("--sparsity")) s.sparsity = {sparsity[0], sparsity[1], sparsity[2]};
     if (given("--error")) s.epsilon = epsilon;
     if (given("--train-fraction")) s.train_fraction = train_fraction;
+    // A target flag replaces the config's scene-wide target of either kind; an object's own
+    // target (the config's "objects" table) still applies to it, as its own "error" would.
+    if (given("--target-psnr")) s.target = QualityTarget{QualityTarget::Kind::psnr, target_psnr};
+    if (given("--budget")) s.target = QualityTarget{QualityTarget::Kind::bytes, static_cast<double>(budget)};
     if (given("--angular")) {
       const auto a = parse_angular(angular);
       if (!a) throw CookError(CookErrorKind::invalid_arguments, "command line", "--angular",

@@ -40,17 +40,28 @@ void check_sparsity(const std::string& where, const std::array<std::uint32_t, 3>
   for (int p = 0; p < 3; ++p) in_range<std::uint32_t>(fmt::format("{}[{}]", where, p), t[p], 1, kMaxSparsity);
 }
 
+void check_target(const std::string& scope, const QualityTarget& t) {
+  const std::string where = scope + target_key(t.kind);
+  if (t.kind == QualityTarget::Kind::psnr) {
+    if (!(t.value > 0.0 && t.value <= kMaxTargetPsnr))
+      bad_setting(where, fmt::format("{} dB is out of range (0, {}]", t.value, kMaxTargetPsnr));
+  } else if (!(t.value >= 1.0 && t.value <= kMaxBudget) || t.value != std::floor(t.value)) {
+    bad_setting(where, fmt::format("{} bytes is not a whole number in [1, {}]", t.value, kMaxBudget));
+  }
+}
+
 // The settings of one object: the scene-wide ones with its overrides applied.
 struct ObjectSettings {
   std::size_t clusters;
   std::optional<std::uint32_t> exemplars;
   std::optional<std::array<std::uint32_t, 3>> sparsity; // unset: the defaults (encode_params)
   double epsilon;
+  std::optional<QualityTarget> target;
   BakeParams bake;
 };
 
 ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
-  ObjectSettings o{s.clusters, s.exemplars, s.sparsity, s.epsilon, s.bake};
+  ObjectSettings o{s.clusters, s.exemplars, s.sparsity, s.epsilon, s.target, s.bake};
   o.bake.seed = s.seed;
   o.bake.threads = s.threads;
   const auto it = s.objects.find(name);
@@ -60,6 +71,7 @@ ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
   if (v.exemplars) o.exemplars = *v.exemplars;
   if (v.sparsity) o.sparsity = *v.sparsity;
   if (v.epsilon) o.epsilon = *v.epsilon;
+  if (v.target) o.target = v.target;
   if (v.spp) o.bake.incident_samples = *v.spp;
   return o;
 }
@@ -123,6 +135,7 @@ void check_cook_values(const CookSettings& s) {
   if (!(s.epsilon >= 0.0 && s.epsilon <= 1.0)) bad_setting("error", fmt::format("{} is out of range [0, 1]", s.epsilon));
   if (!(s.train_fraction > 0.0 && s.train_fraction <= 1.0))
     bad_setting("train_fraction", fmt::format("{} is out of range (0, 1]", s.train_fraction));
+  if (s.target) check_target("", *s.target);
   in_range("lod_levels", s.lod_levels, 1, kMaxLodLevels);
   in_range("angular", s.bake.m1, 1, kMaxAngular);
   in_range("angular", s.bake.m2, 1, kMaxAngular);
@@ -138,6 +151,7 @@ void check_cook_values(const CookSettings& s) {
     if (o.sparsity) check_sparsity(at + ".sparsity", *o.sparsity);
     if (o.epsilon && !(*o.epsilon >= 0.0 && *o.epsilon <= 1.0))
       bad_setting(at + ".error", fmt::format("{} is out of range [0, 1]", *o.epsilon));
+    if (o.target) check_target(at + ".", *o.target);
   }
 }
 
@@ -169,6 +183,7 @@ private:
     ObjectEncodeParams params;
     RawSlfCacheKey key{};
     std::optional<SlfObject> cached;
+    std::optional<QualityTarget> target; // the target mode: params are the search's start
   };
 
   void step(const char* stage, const std::string& item, std::size_t done, std::size_t total) const {
@@ -313,11 +328,12 @@ private:
       const ObjectWork& w = work_[o];
       if (!w.baked) continue;
       for (std::size_t m = 0; m < s_.methods.size(); ++m) {
-        Job j{o, m, encode_params(s_, w.settings, s_.methods[m], w.raw.n), {}, std::nullopt};
+        Job j{o, m, encode_params(s_, w.settings, s_.methods[m], w.raw.n), {}, std::nullopt, w.settings.target};
         if (m == 0 && j.params.clusters != w.settings.clusters)
           report_.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
                                                  w.samples.name, w.raw.n, w.settings.clusters, j.params.clusters));
-        if (cached_) {
+        // A target's trials are looked up one by one as the search reaches them (encode()).
+        if (cached_ && !j.target) {
           j.key = detail::encoding_cache_key(w.raw_key, j.params);
           j.cached = detail::load_encoding(s_.cache_dir, j.key, w.samples.name);
         }
@@ -372,8 +388,117 @@ private:
     report_.cluster_seconds = seconds_since(t0);
   }
 
-  // Every job: from the cache or encoded (and then cached), measured per LOD level, and added
-  // to its method's asset.
+  // One encoding of an object: encoded (and then cached) and made the asset's object.
+  SlfObject encode_fresh(const ObjectWork& w, const ObjectEncodeParams& params, const RawSlfCacheKey& key,
+                         const std::string& item, std::size_t i, double& seconds) {
+    const Method method = params.method;
+    EncodedObject encoded;
+    try {
+      // Per plane, a chance to cancel: a large object's encoding takes a while.
+      encoded = encode_object(w.raw, params, w.clusters, [&](int) { step("encode", item, i, jobs_.size()); });
+    } catch (const std::invalid_argument& e) {
+      object_error(w, e);
+    } catch (const std::logic_error& e) {
+      throw CookError(CookErrorKind::internal, scene_file_, fmt::format("object '{}' {}", w.samples.name, method_name(method)),
+                      e.what());
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::runtime_error& e) { // radiance beyond fp16: the scene's units
+      throw CookError(CookErrorKind::invalid_input, scene_file_,
+                      fmt::format("object '{}' {}", w.samples.name, method_name(method)), e.what());
+    }
+    ++report_.encodes;
+    seconds += encoded.seconds;
+    SlfObject object = make_slf_object(w.samples.name, encoded, params, placement_of(w.samples), bake_info_of(w));
+    if (cached_) {
+      try {
+        detail::store_encoding(s_.cache_dir, key, object);
+      } catch (const std::exception& e) {
+        throw CookError(CookErrorKind::io, s_.cache_dir.string(), "encoding cache", e.what());
+      }
+    }
+    return object;
+  }
+
+  // A cached encoding, with the placement and bake records (not part of the cache key) set afresh.
+  std::optional<SlfObject> load_cached(const ObjectWork& w, const RawSlfCacheKey& key) const {
+    std::optional<SlfObject> object = detail::load_encoding(s_.cache_dir, key, w.samples.name);
+    if (object) {
+      object->placement = placement_of(w.samples);
+      object->bake = bake_info_of(w);
+    }
+    return object;
+  }
+
+  // The target mode (target_search.h): each trial an ordinary encoding through the cache at
+  // one knob value; the chosen trial's params replace the job's.
+  SlfObject encode_to_target(Job& j, const ObjectWork& w, const std::string& item, std::size_t i,
+                             CookObjectReport::Encoding& enc) {
+    const Method method = s_.methods[j.method];
+    const QualityTarget target = *j.target;
+    std::vector<SlfObject> results; // per trial (kept: the search chooses among them at the end)
+    std::vector<ObjectEncodeParams> tried;
+    bool every_hit = true;
+    const auto trial = [&](const ObjectSettings& o) {
+      const ObjectEncodeParams params = encode_params(s_, o, method, w.raw.n);
+      step("encode", fmt::format("{}, {} trial {}", item, target_key(target.kind), results.size() + 1), i, jobs_.size());
+      RawSlfCacheKey key{};
+      std::optional<SlfObject> object;
+      if (cached_) {
+        key = detail::encoding_cache_key(w.raw_key, params);
+        object = load_cached(w, key);
+      }
+      if (!object) {
+        every_hit = false;
+        object = encode_fresh(w, params, key, item, i, enc.seconds);
+      }
+      TargetTrial t;
+      t.psnr = object->rgb.psnr_eq5;
+      for (const SlfPlane& plane : object->planes) t.bytes += plane.metrics.bytes;
+      results.push_back(std::move(*object));
+      tried.push_back(params);
+      return t;
+    };
+    TargetSearch search;
+    if (method == Method::ceob) {
+      const std::size_t values = static_cast<std::size_t>(w.raw.planes[0].m1) * static_cast<std::size_t>(w.raw.planes[0].m2);
+      search = search_epsilon(target, values, [&](double epsilon) {
+        ObjectSettings o = w.settings;
+        o.epsilon = epsilon;
+        return trial(o);
+      });
+    } else {
+      // t as the method resolved it is the cap; Cb and Cr keep their ratio to Y's t.
+      std::array<std::uint32_t, 3> cap{};
+      for (int p = 0; p < 3; ++p) cap[p] = j.params.planes[p].codec.t;
+      search = search_sparsity(target, cap[0], [&](std::uint32_t t) {
+        ObjectSettings o = w.settings;
+        std::array<std::uint32_t, 3> sparsity{t, 0, 0};
+        for (int p = 1; p < 3; ++p) {
+          const double scaled = std::round(static_cast<double>(t) * cap[p] / static_cast<double>(cap[0]));
+          sparsity[p] = std::clamp<std::uint32_t>(static_cast<std::uint32_t>(scaled), 1, cap[p]);
+        }
+        o.sparsity = sparsity;
+        return trial(o);
+      });
+    }
+    j.params = tried[search.chosen];
+    enc.cache_hit = every_hit;
+    enc.target = CookObjectReport::Encoding::Target{target, search.trials, search.met};
+    if (!search.met) {
+      const TargetTrial& r = search.result();
+      report_.warnings.push_back(
+          target.kind == QualityTarget::Kind::psnr
+              ? fmt::format("object '{}' {}: target PSNR {} dB not reached; the best of {} trials has {:.2f} dB", w.samples.name,
+                            method_name(method), target.value, search.trials.size(), r.psnr)
+              : fmt::format("object '{}' {}: budget of {} bytes not met; the smallest of {} trials has {} bytes", w.samples.name,
+                            method_name(method), target.value, search.trials.size(), r.bytes));
+    }
+    return std::move(results[search.chosen]);
+  }
+
+  // Every job: from the cache, encoded (and then cached) or searched (the target mode),
+  // measured per LOD level, and added to its method's asset.
   void encode() {
     const auto t0 = Clock::now();
     assets_.assign(s_.methods.size(), SlfAsset{});
@@ -386,46 +511,24 @@ private:
       const std::string item = fmt::format("{} {}", w.samples.name, method_name(method));
       CookObjectReport::Encoding enc;
       enc.method = method;
-      enc.clusters = j.params.clusters;
-      for (int p = 0; p < 3; ++p) enc.k[p] = j.params.planes[p].codec.k;
-      for (int p = 0; p < 3; ++p) enc.sparsity[p] = j.params.planes[p].codec.t;
-      enc.epsilon = j.params.planes[0].codec.epsilon; // as the method took it (Codec::resolve)
       enc.raw_bytes = raw_bytes_fp16(w.raw);
 
       SlfObject object;
-      if (j.cached) {
+      if (j.target) {
+        object = encode_to_target(j, w, item, i, enc);
+      } else if (j.cached) {
         object = std::move(*j.cached);
         // Placement and bake records are not part of the cache key: set them afresh.
         object.placement = placement_of(w.samples);
         object.bake = bake_info_of(w);
         enc.cache_hit = true;
       } else {
-        EncodedObject encoded;
-        try {
-          // Per plane, a chance to cancel: a large object's encoding takes a while.
-          encoded = encode_object(w.raw, j.params, w.clusters, [&](int) { step("encode", item, i, jobs_.size()); });
-        } catch (const std::invalid_argument& e) {
-          object_error(w, e);
-        } catch (const std::logic_error& e) {
-          throw CookError(CookErrorKind::internal, scene_file_, fmt::format("object '{}' {}", w.samples.name, method_name(method)),
-                          e.what());
-        } catch (const Cancelled&) {
-          throw;
-        } catch (const std::runtime_error& e) { // radiance beyond fp16: the scene's units
-          throw CookError(CookErrorKind::invalid_input, scene_file_,
-                          fmt::format("object '{}' {}", w.samples.name, method_name(method)), e.what());
-        }
-        ++report_.encodes;
-        enc.seconds = encoded.seconds;
-        object = make_slf_object(w.samples.name, encoded, j.params, placement_of(w.samples), bake_info_of(w));
-        if (cached_) {
-          try {
-            detail::store_encoding(s_.cache_dir, j.key, object);
-          } catch (const std::exception& e) {
-            throw CookError(CookErrorKind::io, s_.cache_dir.string(), "encoding cache", e.what());
-          }
-        }
+        object = encode_fresh(w, j.params, j.key, item, i, enc.seconds);
       }
+      enc.clusters = j.params.clusters;
+      for (int p = 0; p < 3; ++p) enc.k[p] = j.params.planes[p].codec.k;
+      for (int p = 0; p < 3; ++p) enc.sparsity[p] = j.params.planes[p].codec.t;
+      enc.epsilon = j.params.planes[0].codec.epsilon; // as the method took it (Codec::resolve)
       std::array<EncodedPlane, 3> planes;
       for (int p = 0; p < 3; ++p) {
         enc.k_used[p] = object.planes[p].encoded.atoms;

@@ -115,7 +115,18 @@ private:
   std::vector<std::string> seen_;
 };
 
-ObjectOverrides read_object(Reader& r) {
+// "target_psnr" (dB) or "budget" (bytes): one of them, or neither.
+std::optional<QualityTarget> read_target(Reader& r, const std::string& scope) {
+  const std::optional<double> psnr = r.number("target_psnr");
+  const std::optional<std::uint64_t> budget = r.integer<std::uint64_t>("budget");
+  if (psnr && budget)
+    r.fail(scope + "budget", "cannot be given with target_psnr: a target is a PSNR or a byte budget, not both");
+  if (psnr) return QualityTarget{QualityTarget::Kind::psnr, *psnr};
+  if (budget) return QualityTarget{QualityTarget::Kind::bytes, static_cast<double>(*budget)};
+  return std::nullopt;
+}
+
+ObjectOverrides read_object(Reader& r, const std::string& scope) {
   ObjectOverrides o;
   o.resolution = r.integer<int>("resolution");
   o.spp = r.integer<int>("spp");
@@ -123,6 +134,7 @@ ObjectOverrides read_object(Reader& r) {
   o.exemplars = r.integer<std::uint32_t>("exemplars");
   o.sparsity = r.sparsity("sparsity");
   o.epsilon = r.number("error");
+  o.target = read_target(r, scope);
   r.reject_unknown();
   return o;
 }
@@ -175,6 +187,7 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
   if (auto v = r.sparsity("sparsity")) s.sparsity = *v;
   if (auto v = r.number("error")) s.epsilon = *v;
   if (auto v = r.number("train_fraction")) s.train_fraction = *v;
+  if (auto v = read_target(r, "")) s.target = *v;
   if (auto v = r.string("angular")) {
     const auto a = parse_angular(*v);
     if (!a) r.fail("angular", fmt::format("'{}' is not m1xm2 with 1..{} each", *v, kMaxAngular));
@@ -218,7 +231,7 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
     for (const auto& [name, value] : objects->items()) {
       table.find(name); // consumed: every name is allowed here, cook_scene checks it exists
       Reader o(value, "objects." + name, file);
-      s.objects[name] = read_object(o);
+      s.objects[name] = read_object(o, "objects." + name + ".");
     }
   }
   r.reject_unknown();
@@ -243,6 +256,11 @@ std::string config_path(const fs::path& p, const fs::path& config_dir) {
 
 json sparsity_json(const std::array<std::uint32_t, 3>& t) { return json::array({t[0], t[1], t[2]}); }
 
+void put_target(json& doc, const QualityTarget& t) {
+  if (t.kind == QualityTarget::Kind::psnr) doc["target_psnr"] = t.value;
+  else doc["budget"] = static_cast<std::uint64_t>(t.value);
+}
+
 } // namespace
 
 std::string cook_config_json(const CookSettings& s, const fs::path& config_dir, const CookCliConfig* cli) {
@@ -255,6 +273,7 @@ std::string cook_config_json(const CookSettings& s, const fs::path& config_dir, 
   if (s.sparsity) doc["sparsity"] = sparsity_json(*s.sparsity);
   doc["error"] = s.epsilon;
   doc["train_fraction"] = s.train_fraction;
+  if (s.target) put_target(doc, *s.target);
   doc["angular"] = fmt::format("{}x{}", s.bake.m1, s.bake.m2);
   doc["resolution"] = s.placement.resolution;
   doc["spp"] = s.bake.incident_samples;
@@ -288,6 +307,7 @@ std::string cook_config_json(const CookSettings& s, const fs::path& config_dir, 
       if (o.exemplars) e["exemplars"] = *o.exemplars;
       if (o.sparsity) e["sparsity"] = sparsity_json(*o.sparsity);
       if (o.epsilon) e["error"] = *o.epsilon;
+      if (o.target) put_target(e, *o.target);
       objects[name] = e;
     }
     doc["objects"] = objects;

@@ -69,6 +69,15 @@ std::string cook_report_json(const CookReport& report) {
         je["planes"][names[p]] = jp;
       }
       je["rgb"] = metrics_json(e.rgb);
+      if (e.target) {
+        json trials = json::array();
+        for (const TargetTrial& t : e.target->trials)
+          trials.push_back({{e.method == Method::ceob ? "error" : "t", t.knob}, {"psnr_eq5_rgb", finite_or_max(t.psnr)}, {"bytes", t.bytes}});
+        je["target"] = {{"kind", target_key(e.target->asked.kind)},
+                        {"value", e.target->asked.value},
+                        {"met", e.target->met},
+                        {"trials", trials}};
+      }
       je["lod"] = json::array();
       for (const LodLevelMetrics& l : e.lod)
         je["lod"].push_back({{"level", l.level},

@@ -7,7 +7,8 @@ add_test(NAME slf_cook_cli COMMAND ${CMAKE_COMMAND}
 set_tests_properties(slf_cook_cli PROPERTIES LABELS cli)
 
 target_sources(slf_cooker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cook_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cook_config_test.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/emissive_scene_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cooked_tangents_test.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/emissive_scene_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cooked_tangents_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/target_search_test.cpp)
 target_link_libraries(slf_cooker_tests PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 
 # The bad-input corpus through the tools: exit code, message, previous outputs intact.

@@ -28,8 +28,9 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
     "method": ["cpca", "sh"], "clusters": 5, "exemplars": 7, "sparsity": [9, 5, 3], "error": 0.01, "train_fraction": 0.25,
     "angular": "16x8", "resolution": 20, "spp": 33, "lod_levels": 3, "chroma_subsample": true,
     "placement": "vertex", "environment": [0.5, 1, 2], "seed": 99, "threads": 2,
-    "cache": "cache", "output": "/abs/out", "report": "r.json", "quiet": true,
-    "objects": {"Floor": {"resolution": 40, "spp": 12, "clusters": 2, "exemplars": 3, "sparsity": 4, "error": 0.5}}
+    "cache": "cache", "output": "/abs/out", "report": "r.json", "quiet": true, "target_psnr": 48.5,
+    "objects": {"Floor": {"resolution": 40, "spp": 12, "clusters": 2, "exemplars": 3, "sparsity": 4, "error": 0.5,
+                          "budget": 5000}}
   })",
                     "/cfg/cook.json", s, &cli);
   EXPECT_EQ(s.methods, (std::vector<Method>{Method::cpca, Method::sh}));
@@ -62,6 +63,11 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
   EXPECT_EQ(f.exemplars, 3u);
   EXPECT_EQ(f.sparsity, (std::array<std::uint32_t, 3>{4, 4, 4}));
   EXPECT_EQ(f.epsilon, 0.5);
+  ASSERT_TRUE(s.target && f.target);
+  EXPECT_EQ(s.target->kind, QualityTarget::Kind::psnr);
+  EXPECT_EQ(s.target->value, 48.5);
+  EXPECT_EQ(f.target->kind, QualityTarget::Kind::bytes);
+  EXPECT_EQ(f.target->value, 5000.0);
   EXPECT_NO_THROW(check_cook_settings([&] { CookSettings c = s; c.output_dir = "/o"; return c; }()));
 }
 
@@ -107,6 +113,13 @@ TEST(CookConfig, MistakesNameTheFileAndTheKey) {
       {R"({"objects": {"Floor": 4}})", "objects.Floor", "must be a JSON object"},
       {R"({"objects": {"Floor": {"resolution": 9000}}})", "objects.Floor.resolution", "out of range"},
       {R"({"cache": ""})", "cache", "must not be empty"},
+      {R"({"target_psnr": 0})", "target_psnr", "out of range (0, 200]"},
+      {R"({"target_psnr": "50"})", "target_psnr", "must be a number"},
+      {R"({"budget": 0})", "budget", "not a whole number in [1,"},
+      {R"({"budget": 1.5})", "budget", "must be an integer"},
+      {R"({"target_psnr": 50, "budget": 1000})", "budget", "not both"},
+      {R"({"objects": {"Floor": {"target_psnr": 500}}})", "objects.Floor.target_psnr", "out of range"},
+      {R"({"objects": {"Floor": {"target_psnr": 40, "budget": 9}}})", "objects.Floor.budget", "not both"},
       {R"([1, 2])", "(top level)", "must be a JSON object"},
   };
   for (const Case& c : cases) {
@@ -155,6 +168,8 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   s.objects["Floor"].epsilon = 0.5;
   s.objects["Ring"].spp = 9;
   s.objects["Ring"].exemplars = 5;
+  s.target = QualityTarget{QualityTarget::Kind::psnr, 47.25};
+  s.objects["Ring"].target = QualityTarget{QualityTarget::Kind::bytes, 123456.0};
   CookCliConfig cli;
   cli.output = "/elsewhere/out";
   cli.report = "/cfg/r/report.json";
@@ -194,6 +209,13 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   EXPECT_FALSE(back.objects["Floor"].exemplars);
   EXPECT_EQ(back.objects["Ring"].spp, 9);
   EXPECT_EQ(back.objects["Ring"].exemplars, 5u);
+  ASSERT_TRUE(back.target);
+  EXPECT_EQ(back.target->kind, QualityTarget::Kind::psnr);
+  EXPECT_EQ(back.target->value, 47.25);
+  ASSERT_TRUE(back.objects["Ring"].target);
+  EXPECT_EQ(back.objects["Ring"].target->kind, QualityTarget::Kind::bytes);
+  EXPECT_EQ(back.objects["Ring"].target->value, 123456.0);
+  EXPECT_FALSE(back.objects["Floor"].target);
   // Defaults left unset stay unset: the method's own k and t.
   CookSettings plain;
   CookSettings plain_back;
@@ -201,6 +223,7 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   EXPECT_FALSE(plain_back.exemplars);
   EXPECT_FALSE(plain_back.sparsity);
   EXPECT_FALSE(plain_back.environment);
+  EXPECT_FALSE(plain_back.target);
 }
 
 TEST(CookConfig, AngularParsesOnlyWellFormedSizes) {

@@ -247,6 +247,112 @@ TEST_F(CookTest, CachesSkipExactlyTheWorkWhoseInputsDidNotChange) {
   EXPECT_EQ(floor.objects[0].resolution, 3);
 }
 
+// The target mode: CEOB searches epsilon and CPCA t for each object; the chosen encodings meet
+// the target, the report lists the trials, a cook given the chosen values explicitly writes the
+// same bytes (what the editor finds, the build reproduces), and a re-cook through the cache
+// encodes nothing.
+TEST_F(CookTest, TargetModeMeetsItsTargetAndTheChosenSettingsReproduceTheAsset) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings base = small_settings(scene, dir_ / "base");
+  base.methods = {Method::ceob, Method::cpca};
+  const CookReport full = cook_scene(base); // epsilon = 0 and t = 6: the most each method keeps
+  // Targets both methods can meet by giving something up: 6 dB below the Floor's lower PSNR, one
+  // byte under the Box's smaller encoding.
+  const auto& floor = full.objects[0].encodings;
+  const auto& box = full.objects[1].encodings;
+  const double goal = std::min(floor[0].rgb.psnr_eq5, floor[1].rgb.psnr_eq5) - 6.0;
+  const std::size_t budget = std::min(box[0].total_bytes(), box[1].total_bytes()) - 1;
+
+  CookSettings s = base;
+  s.output_dir = dir_ / "target";
+  s.cache_dir = dir_ / "cache";
+  s.target = QualityTarget{QualityTarget::Kind::psnr, goal};
+  s.objects["Box"].target = QualityTarget{QualityTarget::Kind::bytes, static_cast<double>(budget)};
+  const CookReport r = cook_scene(s);
+  for (std::size_t o = 0; o < 2; ++o)
+    for (std::size_t m = 0; m < 2; ++m) {
+      const auto& e = r.objects[o].encodings[m];
+      const auto& f = full.objects[o].encodings[m];
+      ASSERT_TRUE(e.target) << o << " " << m;
+      EXPECT_TRUE(e.target->met) << r.objects[o].name << " " << method_name(e.method);
+      EXPECT_GE(e.target->trials.size(), 2u);
+      if (o == 0) {
+        EXPECT_GE(e.rgb.psnr_eq5, goal);
+      } else {
+        EXPECT_LE(static_cast<double>(e.total_bytes()), e.target->asked.value);
+      }
+      // The search traded quality it did not need for bytes.
+      EXPECT_LT(e.total_bytes(), f.total_bytes()) << r.objects[o].name << " " << method_name(e.method);
+      if (e.method == Method::ceob) {
+        EXPECT_GT(e.epsilon, 0.0);
+        EXPECT_EQ(e.sparsity, f.sparsity); // t stays the cap
+      } else {
+        EXPECT_LT(e.sparsity[0], f.sparsity[0]);
+      }
+    }
+  EXPECT_NE(cook_report_json(r).find("\"target\""), std::string::npos);
+
+  // The chosen values, given explicitly, cook the same bytes.
+  CookSettings pinned = base;
+  pinned.output_dir = dir_ / "pinned";
+  for (std::size_t m = 0; m < 2; ++m) {
+    pinned.methods = {base.methods[m]};
+    pinned.output_dir = dir_ / fmt::format("pinned_{}", m);
+    for (std::size_t o = 0; o < 2; ++o) {
+      const auto& e = r.objects[o].encodings[m];
+      ObjectOverrides& ov = pinned.objects[r.objects[o].name];
+      ov.epsilon = e.epsilon;
+      ov.sparsity = e.sparsity;
+    }
+    cook_scene(pinned);
+    // The multi-method asset and a single-method one hold the same objects: compare decoded bytes.
+    const Result<SlfAsset> a = load_asset(dir_ / "target" / fmt::format("scene.{}.slf", method_name(base.methods[m])));
+    const Result<SlfAsset> b = load_asset(pinned.output_dir / "scene.slf");
+    ASSERT_TRUE(a.ok() && b.ok());
+    for (std::size_t o = 0; o < 2; ++o)
+      for (int p = 0; p < 3; ++p) {
+        EXPECT_EQ(a.value().objects[o].planes[p].encoded.coefficients, b.value().objects[o].planes[p].encoded.coefficients);
+        EXPECT_EQ(a.value().objects[o].planes[p].encoded.dictionary, b.value().objects[o].planes[p].encoded.dictionary);
+      }
+  }
+
+  // The same target again: every trial comes from the encoding cache, and the same choice.
+  CookSettings again = s;
+  again.output_dir = dir_ / "again";
+  const CookReport r2 = cook_scene(again);
+  EXPECT_EQ(r2.encodes, 0u);
+  EXPECT_EQ(bytes_of(dir_ / "target" / "scene.ceob.slf"), bytes_of(dir_ / "again" / "scene.ceob.slf"));
+
+  // An unreachable target cooks the closest trial and warns.
+  CookSettings far = base;
+  far.methods = {Method::cpca};
+  far.output_dir = dir_ / "far";
+  far.target = QualityTarget{QualityTarget::Kind::psnr, kMaxTargetPsnr};
+  const CookReport rf = cook_scene(far);
+  EXPECT_FALSE(rf.objects[0].encodings[0].target->met);
+  EXPECT_EQ(rf.objects[0].encodings[0].sparsity, full.objects[0].encodings[1].sparsity);
+  EXPECT_TRUE(std::any_of(rf.warnings.begin(), rf.warnings.end(),
+                          [](const std::string& w) { return w.find("not reached") != std::string::npos; }));
+
+  // Out-of-range targets are refused with their key.
+  CookSettings bad = base;
+  bad.target = QualityTarget{QualityTarget::Kind::psnr, -3.0};
+  try {
+    cook_scene(bad);
+    ADD_FAILURE() << "a negative target PSNR was accepted";
+  } catch (const CookError& e) {
+    EXPECT_EQ(e.where(), "target_psnr");
+  }
+  bad.target.reset();
+  bad.objects["Floor"].target = QualityTarget{QualityTarget::Kind::bytes, 0.5};
+  try {
+    cook_scene(bad);
+    ADD_FAILURE() << "a budget of half a byte was accepted";
+  } catch (const CookError& e) {
+    EXPECT_EQ(e.where(), "objects.Floor.budget");
+  }
+}
+
 TEST_F(CookTest, CookedGltfReferencesTheAssetAndKeepsTheInput) {
   const fs::path scene = write_scene(dir_ / "in");
   CookSettings s = small_settings(scene, dir_ / "out");

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <list>
+#include <memory>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <tuple>
@@ -15,6 +18,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 #include <glm/gtc/packing.hpp>
+#include <xxhash.h>
 
 #include "slf/cook/cluster/kmeans.h"
 #include "slf/cook/common/random.h"
@@ -91,9 +95,10 @@ Matrix polar_factor(const Matrix& y) {
   return p * w.transpose();
 }
 
-// Keeps the t largest-magnitude entries of p (ties: lower row-major position first), as S.
+// Keeps the t largest-magnitude entries of p (ties: lower row-major position first), as S,
+// in `s` (whose storage is reused: training calls this n k times a sweep).
 template <class Mat>
-SparseS sparsify(const Mat& p, std::uint32_t t) {
+void sparsify(const Mat& p, std::uint32_t t, SparseS& s) {
   const int rows = static_cast<int>(p.rows()), cols = static_cast<int>(p.cols());
   const int count = rows * cols;
   const int keep = std::min<int>(static_cast<int>(t), count);
@@ -103,31 +108,34 @@ SparseS sparsify(const Mat& p, std::uint32_t t) {
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) magnitude[static_cast<std::size_t>(r * cols + c)] = static_cast<float>(std::abs(p(r, c)));
   // The top `keep` under (magnitude descending, position ascending), by one scan with a heap
-  // whose root is the weakest kept entry: a few comparisons per entry where t << m1 m2 (this
-  // runs n k times per training sweep). The same set and order as selecting by the keep-th
-  // largest magnitude and breaking ties by position.
+  // whose root is the weakest kept entry: the same set and order as selecting by the keep-th
+  // largest magnitude and breaking ties by position. Entries are scanned in position order, so
+  // one that only ties the root's magnitude comes later and is weaker: an entry enters exactly
+  // when its magnitude exceeds the root's, one float comparison against a value kept in a
+  // register (this runs n k times per training sweep, and most entries never enter).
   const auto stronger = [&](int a, int b) {
     const float ma = magnitude[static_cast<std::size_t>(a)], mb = magnitude[static_cast<std::size_t>(b)];
     return ma != mb ? ma > mb : a < b;
   };
   order.clear();
   if (keep > 0) {
-    for (int f = 0; f < count; ++f) {
-      if (static_cast<int>(order.size()) < keep) {
-        order.push_back(f);
-        std::push_heap(order.begin(), order.end(), stronger);
-      } else if (stronger(f, order.front())) {
-        std::pop_heap(order.begin(), order.end(), stronger);
-        order.back() = f;
-        std::push_heap(order.begin(), order.end(), stronger);
-      }
+    for (int f = 0; f < keep; ++f) order.push_back(f);
+    std::make_heap(order.begin(), order.end(), stronger);
+    float weakest = magnitude[static_cast<std::size_t>(order.front())];
+    const float* m = magnitude.data();
+    for (int f = keep; f < count; ++f) {
+      if (!(m[f] > weakest)) continue;
+      std::pop_heap(order.begin(), order.end(), stronger);
+      order.back() = f;
+      std::push_heap(order.begin(), order.end(), stronger);
+      weakest = m[order.front()];
     }
   }
   std::sort(order.begin(), order.end(), stronger);
-  SparseS s;
   s.row.resize(static_cast<std::size_t>(keep));
   s.col.resize(static_cast<std::size_t>(keep));
   s.value.resize(static_cast<std::size_t>(keep));
+  s.kept_energy = 0.0;
   for (int j = 0; j < keep; ++j) {
     const int f = order[static_cast<std::size_t>(j)];
     const auto jj = static_cast<std::size_t>(j);
@@ -136,7 +144,6 @@ SparseS sparsify(const Mat& p, std::uint32_t t) {
     s.value[jj] = static_cast<double>(p(f / cols, f % cols));
     s.kept_energy += s.value[jj] * s.value[jj];
   }
-  return s;
 }
 
 // ||H - U S V^T||^2 for any S (not only the projection's own entries).
@@ -166,7 +173,7 @@ struct Trainer {
     for (std::size_t i = 0; i < n(); ++i) {
       for (std::size_t a = 0; a < k(); ++a) {
         const MatrixF p = ex[a].uf.transpose() * hf[i] * ex[a].vf;
-        s[i][a] = sparsify(p, t);
+        sparsify(p, t, s[i][a]);
         energy(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a)) = std::max(0.0, norm2[i] - s[i][a].kept_energy);
       }
     }
@@ -289,7 +296,7 @@ ExemplarFit fit_exemplar(const float* pair, const HrdfTarget& target, const Code
   const MatrixF proj = (u.transpose() * target.h * v) / m;
   ExemplarFit fit;
   const std::size_t cap = std::min<std::size_t>(p.t, static_cast<std::size_t>(m1) * m2);
-  fit.all = sparsify(proj, static_cast<std::uint32_t>(cap));
+  sparsify(proj, static_cast<std::uint32_t>(cap), fit.all);
   // Greedy nullification: with the coefficients sorted by magnitude, dropping the smallest
   // ones costs exactly their squares (Parseval, m times the stored squares). Without a
   // threshold every non-zero is kept (up to t): the estimate, which rounding biases, must not
@@ -357,6 +364,10 @@ struct ClusterFits {
   std::vector<std::size_t> best;  // [i]: best_fit
   std::size_t coefficients = 0;   // summed over the best fits: what encoding would give
   double total_error = 0.0;
+  // Error beyond each HRDF's epsilon budget, summed: where t capped an HRDF before its error
+  // fell within epsilon (all of the error when epsilon = 0).
+  double excess_error = 0.0;
+  double energy = 0.0; // sum of ||H||^2
 };
 
 ClusterFits fit_cluster(std::span<const float> dictionary, const HrdfSet& cluster, const CodecParams& p) {
@@ -379,6 +390,8 @@ ClusterFits fit_cluster(std::span<const float> dictionary, const HrdfSet& cluste
     out.slack[i] = std::max(target.budget, fits[b].error + kInterchangeable * target.total);
     out.coefficients += fits[b].count;
     out.total_error += fits[b].error;
+    out.excess_error += std::max(0.0, fits[b].error - target.budget);
+    out.energy += target.total;
   }
   return out;
 }
@@ -539,11 +552,24 @@ std::size_t ceob_training_size(std::size_t nc, const CodecParams& params) {
   return std::clamp<std::size_t>(std::max<std::size_t>(fraction, std::min<std::size_t>(nc, params.k)), 1, nc);
 }
 
-TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, CeobTrace* trace,
-                             bool record) {
+namespace {
+
+// What annealing produced for one cluster, before epsilon enters: the singular-basis start and
+// the trained pairs, both packed (pack_dictionary), and the trace. Epsilon (and the peak that
+// makes it absolute) only decide which of the two encodes the cluster better and how the pairs
+// are ordered by use (finish_training), so every epsilon shares one annealing.
+struct AnnealedPairs {
+  std::vector<float> start, trained;
+  bool black = false; // all-black cluster: start only, no annealing
+  CeobTrace trace;
+  std::size_t bytes() const { return (start.size() + trained.size()) * sizeof(float) + sizeof(AnnealedPairs); }
+};
+
+AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, bool record) {
   const std::size_t nc = cluster.count();
-  if (nc == 0) throw std::invalid_argument("CEOB: cannot train on an empty cluster");
   const int m1 = cluster.m1, m2 = cluster.m2;
+  AnnealedPairs result;
+  CeobTrace& out = result.trace;
 
   // The training subset: K-Means++ seeding inside the cluster picks HRDFs that are far apart
   // radiometrically, so rare highlights are represented (Section 4).
@@ -587,13 +613,12 @@ TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::
   for (std::size_t i = 0; i < count; ++i) mean_energy += tr.norm2[i] = h[i].squaredNorm();
   mean_energy /= static_cast<double>(count);
 
-  CeobTrace local;
-  CeobTrace& out = trace ? *trace : local;
-  out = {};
   out.training_size = count;
-  const std::vector<float> start = pack_dictionary(tr.ex);
-  if (!(mean_energy > 0.0)) // all-black cluster: any basis is exact
-    return order_by_use(start, fit_cluster(start, cluster, p), m1, m2);
+  result.start = pack_dictionary(tr.ex);
+  if (!(mean_energy > 0.0)) { // all-black cluster: any basis is exact
+    result.black = true;
+    return result;
+  }
 
   const auto note = [&](int level) {
     if (!record) return;
@@ -629,20 +654,132 @@ TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::
     tr.beta *= kBetaGrowth;
   }
   out.binariness = tr.binariness();
+  result.trained = pack_dictionary(tr.ex);
+  return result;
+}
+
+// The epsilon-dependent end of training: the better of the start and the trained pairs on the
+// whole cluster, ordered by use.
+TrainedDictionary finish_training(const AnnealedPairs& pairs, const HrdfSet& cluster, const CodecParams& p,
+                                  CeobTrace& out) {
+  const int m1 = cluster.m1, m2 = cluster.m2;
+  if (pairs.black) return order_by_use(pairs.start, fit_cluster(pairs.start, cluster, p), m1, m2);
   // Deterministic annealing starts hot, where every exemplar is pulled towards every HRDF, and
   // may settle in a worse minimum of Eq. 1 than the singular-basis start it began from (on a
   // cluster of two distinct 16 x 8 HRDFs and k = 2 the start is exact to fp16, while the
   // trained pairs left 2.4e-4 of the energy). Keep whichever encodes the whole cluster
   // better, so that training never loses to its own start.
-  const std::vector<float> trained = pack_dictionary(tr.ex);
-  ClusterFits trained_fits = fit_cluster(trained, cluster, p);
-  ClusterFits start_fits = fit_cluster(start, cluster, p);
-  const bool by_sparsity = p.epsilon > 0.0; // with a threshold, fewer coefficients is the goal
-  const bool start_wins = by_sparsity ? std::pair(start_fits.coefficients, start_fits.total_error) <
-                                            std::pair(trained_fits.coefficients, trained_fits.total_error)
-                                      : start_fits.total_error < trained_fits.total_error;
+  //
+  // With a threshold, the error epsilon allows is the user's to spend and fewer coefficients is
+  // the goal, but only among dictionaries that leave the same error beyond it: HRDFs that t caps
+  // before they reach epsilon keep an excess, and a dictionary that saves a few coefficients by
+  // a larger excess is worse at every epsilon. Comparing coefficients first chose the start on
+  // the Figure 4 ground at any epsilon > 0 and lost 8 dB against epsilon = 0 for 0.1% of the
+  // bytes; the excess is also what makes epsilon -> 0 choose as epsilon = 0 does.
+  ClusterFits trained_fits = fit_cluster(pairs.trained, cluster, p);
+  ClusterFits start_fits = fit_cluster(pairs.start, cluster, p);
+  bool start_wins = start_fits.total_error < trained_fits.total_error;
+  if (p.epsilon > 0.0) {
+    const double same = kInterchangeable * trained_fits.energy; // fp16's own error, about
+    if (std::abs(start_fits.excess_error - trained_fits.excess_error) > same)
+      start_wins = start_fits.excess_error < trained_fits.excess_error;
+    else
+      start_wins = std::pair(start_fits.coefficients, start_fits.total_error) <
+                   std::pair(trained_fits.coefficients, trained_fits.total_error);
+  }
   out.kept_start = start_wins;
-  return start_wins ? order_by_use(start, start_fits, m1, m2) : order_by_use(trained, trained_fits, m1, m2);
+  return start_wins ? order_by_use(pairs.start, start_fits, m1, m2) : order_by_use(pairs.trained, trained_fits, m1, m2);
+}
+
+// Annealing is most of CEOB's encoding time and does not depend on epsilon, so the pairs of
+// recent clusters are kept in memory: a re-encode that changes only epsilon (the editor's error
+// slider, every trial of the target mode's search, a cook listing several objects with the
+// same cluster) finishes from them instead of annealing again. The key is everything anneal()
+// reads (the cluster's values, m1, m2, k, t, the training fraction, the membership tolerance,
+// the seed), hashed with XXH3-128; a hit returns exactly what annealing would, so results do
+// not depend on what was cached. Least recently used entries go first past kMemoBytes.
+class AnnealMemo {
+public:
+  static constexpr std::size_t kMemoBytes = std::size_t{256} << 20;
+
+  struct Key {
+    XXH128_hash_t hash;
+    bool operator==(const Key& o) const { return XXH128_isEqual(hash, o.hash) != 0; }
+  };
+
+  static Key key_of(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed) {
+    XXH3_state_t* state = XXH3_createState();
+    if (!state) throw std::bad_alloc();
+    XXH3_128bits_reset(state);
+    const auto feed = [&](const auto& v) { XXH3_128bits_update(state, &v, sizeof(v)); };
+    feed(std::int32_t{cluster.m1});
+    feed(std::int32_t{cluster.m2});
+    feed(std::uint64_t{cluster.count()});
+    feed(p.k);
+    feed(p.t);
+    feed(p.train_fraction);
+    feed(p.membership_tolerance);
+    feed(seed);
+    XXH3_128bits_update(state, cluster.values.data(), cluster.values.size_bytes());
+    const Key key{XXH3_128bits_digest(state)};
+    XXH3_freeState(state);
+    return key;
+  }
+
+  std::shared_ptr<const AnnealedPairs> find(const Key& key) {
+    const std::lock_guard lock(mutex_);
+    for (auto it = entries_.begin(); it != entries_.end(); ++it)
+      if (it->first == key) {
+        entries_.splice(entries_.begin(), entries_, it); // most recent first
+        return entries_.front().second;
+      }
+    return nullptr;
+  }
+
+  void store(const Key& key, std::shared_ptr<const AnnealedPairs> pairs) {
+    const std::lock_guard lock(mutex_);
+    for (const auto& e : entries_)
+      if (e.first == key) return; // another thread annealed the same cluster meanwhile
+    bytes_ += pairs->bytes();
+    entries_.emplace_front(key, std::move(pairs));
+    while (bytes_ > kMemoBytes && entries_.size() > 1) {
+      bytes_ -= entries_.back().second->bytes();
+      entries_.pop_back();
+    }
+  }
+
+  static AnnealMemo& instance() {
+    static AnnealMemo memo;
+    return memo;
+  }
+
+private:
+  std::mutex mutex_;
+  std::list<std::pair<Key, std::shared_ptr<const AnnealedPairs>>> entries_; // most recent first
+  std::size_t bytes_ = 0;
+};
+
+} // namespace
+
+TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, CeobTrace* trace,
+                             bool record) {
+  if (cluster.count() == 0) throw std::invalid_argument("CEOB: cannot train on an empty cluster");
+  CeobTrace local;
+  CeobTrace& out = trace ? *trace : local;
+  if (record) { // the free-energy record is the tests': anneal afresh
+    const AnnealedPairs pairs = anneal(cluster, p, seed, true);
+    out = pairs.trace;
+    return finish_training(pairs, cluster, p, out);
+  }
+  AnnealMemo& memo = AnnealMemo::instance();
+  const AnnealMemo::Key key = AnnealMemo::key_of(cluster, p, seed);
+  std::shared_ptr<const AnnealedPairs> pairs = memo.find(key);
+  if (!pairs) {
+    pairs = std::make_shared<const AnnealedPairs>(anneal(cluster, p, seed, false));
+    memo.store(key, pairs);
+  }
+  out = pairs->trace;
+  return finish_training(*pairs, cluster, p, out);
 }
 
 const Codec& ceob_codec() {

@@ -18,6 +18,7 @@
 
 #include "slf/cook/common/cook_error.h"
 #include "slf/cook/common/progress.h"
+#include "slf/cook/cook/target_search.h"
 #include "slf/cook/encode/encode_object.h"
 #include "slf/cook/import/gltf_import.h"
 #include "slf/cook/measure/lod_metrics.h"
@@ -33,6 +34,8 @@ inline constexpr std::uint32_t kMaxSparsity = 65536;
 inline constexpr int kMaxAngular = 256;
 inline constexpr int kMaxSpp = 1 << 20;
 inline constexpr int kMaxLodLevels = 17; // lod_level_count(kMaxSparsity)
+inline constexpr double kMaxTargetPsnr = 200.0;          // dB: beyond fp16's reach anyway
+inline constexpr double kMaxBudget = 1099511627776.0;    // bytes (1 TiB) per object
 inline constexpr std::array<std::uint32_t, 3> kDefaultSparsity{32, 16, 16}; // the paper's t (Y, Cb, Cr)
 
 // Per-object settings that replace the scene-wide ones for one object (the config's
@@ -45,6 +48,9 @@ struct ObjectOverrides {
   std::optional<std::uint32_t> exemplars;
   std::optional<std::array<std::uint32_t, 3>> sparsity;
   std::optional<double> epsilon;
+  // The target mode (target_search.h): this object's own target, which replaces the scene's
+  // (of either kind). Then epsilon (CEOB) or t (the others) is searched, t being the cap.
+  std::optional<QualityTarget> target;
 };
 
 struct CookSettings {
@@ -63,6 +69,9 @@ struct CookSettings {
   // k HRDFs); every HRDF is then encoded. Smaller trains faster at some cost in quality.
   double train_fraction = 0.5;
   bool chroma_subsample = false;                      // encode Cb, Cr at half angular resolution
+  // The target mode for every object without its own (config "target_psnr" or "budget",
+  // --target-psnr / --budget): CEOB searches epsilon, the other methods t (target_search.h).
+  std::optional<QualityTarget> target;
   int lod_levels = 4;                                 // LOD levels measured and advertised, >= 1
   PlacementOptions placement;                         // resolution_overrides come from `objects`
   BakeParams bake;                                    // m1, m2, incident_samples (spp), ...
@@ -109,6 +118,14 @@ struct CookObjectReport {
     bool cache_hit = false;    // the encoding came from the cache
     double seconds = 0.0;      // encoding (without clustering); 0 on a cache hit
     std::vector<LodLevelMetrics> lod; // levels 0 .. lod_levels - 1
+    // The target mode: what was asked, every trial of the search (epsilon or Y's t, PSNR,
+    // bytes) and whether the chosen one (whose epsilon and sparsity are the fields above) met it.
+    struct Target {
+      QualityTarget asked;
+      std::vector<TargetTrial> trials;
+      bool met = false;
+    };
+    std::optional<Target> target;
     std::size_t total_bytes() const { return bytes[0] + bytes[1] + bytes[2]; }
   };
   std::vector<Encoding> encodings; // one per method, in settings order
