@@ -369,7 +369,16 @@ std::string EditorPanel::stats_json() const {
           for (const auto& enc : o.encodings)
             objects.push_back({{"name", o.name}, {"hrdfs", o.hrdfs}, {"bytes", enc.total_bytes()}, {"raw_bytes", enc.raw_bytes},
                                {"psnr_eq5_y", enc.planes[0].psnr_eq5}, {"psnr_eq5_rgb", enc.rgb.psnr_eq5}, {"psnr_rgb", enc.rgb.psnr},
-                               {"k_used", enc.k_used}, {"clusters", enc.clusters}});
+                               {"k_used", enc.k_used}, {"clusters", enc.clusters}, {"sparsity", enc.sparsity},
+                               {"error", enc.epsilon}});
+        for (std::size_t i = 0; i < objects.size(); ++i) {
+          // The target mode's outcome where one was asked (what slf-cook --report says).
+          const cook::CookObjectReport& o = e->encoding.report.objects[i];
+          if (o.encodings.empty() || !o.encodings[0].target) continue;
+          const auto& t = *o.encodings[0].target;
+          objects[i]["target"] = {{"kind", cook::target_key(t.asked.kind)}, {"value", t.asked.value}, {"met", t.met},
+                                  {"trials", t.trials.size()}};
+        }
         v["objects"] = objects;
       }
     }
@@ -494,12 +503,38 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
   show_issue("sparsity");
 
   double eps = ov && ov->epsilon ? *ov->epsilon : draft.epsilon;
-  if (ImGui::InputDouble("epsilon (CEOB error)", &eps, 0.001, 0.01, "%.4f")) {
+  // epsilon is relative to the scene's brightest light (docs/codecs.md), so useful values can be
+  // 1e-5 or less where small lights are bright: typed (1e-4 reads), shown to 4 digits.
+  if (ImGui::InputDouble("epsilon (CEOB error)", &eps, 0.0, 0.0, "%.4g")) {
     changed = true;
     if (ov) ov->epsilon = eps;
     else draft.epsilon = eps;
   }
   show_issue("error");
+
+  // The target mode: a PSNR or a byte budget, for which the cooker searches epsilon (CEOB) or t
+  // (the others; t above is then the cap). The same keys slf-cook reads (target_search.h).
+  std::optional<cook::QualityTarget>& target = ov ? ov->target : draft.target;
+  int kind = !target ? 0 : target->kind == cook::QualityTarget::Kind::psnr ? 1 : 2;
+  if (ImGui::Combo("target", &kind, "off: epsilon and t as set\0PSNR (RGB Eq. 5, dB)\0budget (bytes)\0")) {
+    changed = true;
+    if (kind == 0) target.reset();
+    // A starting value near what the current encoding gives, so the search has work to do.
+    else if (kind == 1) target = cook::QualityTarget{cook::QualityTarget::Kind::psnr, 45.0};
+    else target = cook::QualityTarget{cook::QualityTarget::Kind::bytes, 100000.0};
+  }
+  if (target) {
+    const bool psnr = target->kind == cook::QualityTarget::Kind::psnr;
+    double value = target->value;
+    if (ImGui::InputDouble(psnr ? "dB at least" : "bytes at most", &value, psnr ? 0.5 : 1000.0, psnr ? 2.0 : 10000.0,
+                           psnr ? "%.2f" : "%.0f")) {
+      changed = true;
+      target->value = value;
+    }
+    ImGui::TextDisabled("searches epsilon (CEOB) or t (the others)");
+  }
+  show_issue("target_psnr");
+  show_issue("budget");
 
   if (!ov) {
     if (ImGui::InputDouble("training fraction (CEOB)", &draft.train_fraction, 0.05, 0.1, "%.2f")) changed = true;
@@ -513,7 +548,8 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
   // An object with no override left is no entry (the config stays minimal).
   for (auto it = draft.objects.begin(); it != draft.objects.end();) {
     const cook::ObjectOverrides& o = it->second;
-    if (!o.resolution && !o.spp && !o.clusters && !o.exemplars && !o.sparsity && !o.epsilon) it = draft.objects.erase(it);
+    if (!o.resolution && !o.spp && !o.clusters && !o.exemplars && !o.sparsity && !o.epsilon && !o.target)
+      it = draft.objects.erase(it);
     else ++it;
   }
   return changed;
@@ -559,7 +595,7 @@ void EditorPanel::draw_controls() {
   cook::CookSettings d = draft_;
   if (edit_draft(d)) edit(d);
   if (issue_ && !issue_for("clusters") && !issue_for("exemplars") && !issue_for("sparsity") && !issue_for("error") &&
-      !issue_for("train_fraction"))
+      !issue_for("train_fraction") && !issue_for("target_psnr") && !issue_for("budget"))
     message(fmt::format("{}: {}", issue_->key, issue_->message), true);
 
   ImGui::BeginDisabled(!session_.can_undo());
@@ -775,6 +811,30 @@ void EditorPanel::draw_stats() {
     }
     ImGui::EndTable();
   }
+  // The target mode: what each search chose for each object, and whether it met the target.
+  bool header = false;
+  for (const Method m : session_.methods()) {
+    const LogEntry* e = session_.current(m);
+    if (!e) continue;
+    for (const cook::CookObjectReport& o : e->encoding.report.objects) {
+      if (o.encodings.empty() || !o.encodings[0].target) continue;
+      const auto& enc = o.encodings[0];
+      const auto& t = *enc.target;
+      if (!header) {
+        ImGui::Separator();
+        ImGui::TextUnformatted("target");
+        header = true;
+      }
+      const std::string asked = t.asked.kind == cook::QualityTarget::Kind::psnr ? fmt::format(">= {:.2f} dB", t.asked.value)
+                                                                                : fmt::format("<= {:.0f} bytes", t.asked.value);
+      const std::string chosen = m == Method::ceob ? fmt::format("epsilon {:.3g}", enc.epsilon)
+                                                   : fmt::format("t {}/{}/{}", enc.sparsity[0], enc.sparsity[1], enc.sparsity[2]);
+      const std::string line = fmt::format("{} {} {}: {}, {:.2f} dB, {} bytes, {} trials{}", method_traits(m).display_name, o.name,
+                                           asked, chosen, enc.rgb.psnr_eq5, enc.total_bytes(), t.trials.size(),
+                                           t.met ? "" : " - not met");
+      message(line, !t.met);
+    }
+  }
   ImGui::End();
 }
 
@@ -831,7 +891,7 @@ void EditorPanel::draw_log() {
       ImGui::TableNextColumn();
       ImGui::Text("%u/%u/%u", t[0], t[1], t[2]);
       ImGui::TableNextColumn();
-      ImGui::Text("%.4f", s.epsilon);
+      ImGui::Text("%.3g", s.epsilon);
       ImGui::TableNextColumn();
       ImGui::Text("%zu", e->bytes);
       ImGui::TableNextColumn();

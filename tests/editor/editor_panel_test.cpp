@@ -127,6 +127,26 @@ TEST_F(EditorPanelTest, OpensComparesAndRefusesWhatCannotBeApplied) {
   EXPECT_EQ(j["views"][0]["bytes"].get<std::size_t>(), e->bytes);
   EXPECT_EQ(j["settings"]["clusters"].get<int>(), 3);
 
+  // The target mode: a PSNR for the Sphere that CPCA reaches below its current t; the search's
+  // outcome is on screen and in the statistics, and the encoding meets it.
+  // (Copies: the log entry `e` points to may move when the log grows.)
+  const double reached = e->encoding.report.objects[0].encodings[0].rgb.psnr_eq5;
+  const std::uint32_t t_before = e->encoding.report.objects[0].encodings[0].sparsity[0];
+  cook::CookSettings target = session.settings();
+  target.objects["Sphere"].target = cook::QualityTarget{cook::QualityTarget::Kind::psnr, reached - 3.0};
+  EXPECT_FALSE(panel.edit(target));
+  ASSERT_TRUE(settle(panel));
+  const std::string shown = frame(panel);
+  EXPECT_NE(shown.find("CPCA Sphere >= "), std::string::npos) << shown;
+  const cook::CookObjectReport& sphere = session.current(Method::cpca)->encoding.report.objects[0];
+  ASSERT_TRUE(sphere.encodings[0].target);
+  EXPECT_TRUE(sphere.encodings[0].target->met);
+  EXPECT_GE(sphere.encodings[0].rgb.psnr_eq5, reached - 3.0);
+  EXPECT_LE(sphere.encodings[0].sparsity[0], t_before);
+  const nlohmann::json jt = nlohmann::json::parse(panel.stats_json());
+  EXPECT_TRUE(jt["views"][0]["objects"][0]["target"]["met"].get<bool>());
+  EXPECT_FALSE(jt["views"][0]["objects"][1].contains("target"));
+
   // Error views: the difference of the reference itself would be black; a method's is not its radiance.
   ViewSettings v = panel.view_settings();
   v.error = ErrorView::heat_map;

@@ -148,6 +148,12 @@ TEST(EditorSession, AnInvalidValueIsRefusedWithItsMessageAndChangesNothing) {
   c = good;
   c.objects["NoSuchObject"].clusters = 2;
   refused(c, "objects.NoSuchObject", "no object");
+  c = good;
+  c.target = cook::QualityTarget{cook::QualityTarget::Kind::psnr, 0.0};
+  refused(c, "target_psnr", "out of range");
+  c = good;
+  c.objects[smallest].target = cook::QualityTarget{cook::QualityTarget::Kind::bytes, 2.5};
+  refused(c, "objects." + smallest + ".budget", "whole number");
   // The largest valid values pass.
   c = good;
   c.clusters = fewest;
@@ -212,6 +218,8 @@ TEST(EditorSession, ASavedConfigCooksTheSameBytesAsTheEditor) {
   c.clusters = 3;
   c.sparsity = std::array<std::uint32_t, 3>{6, 3, 2};
   c.objects["Sphere"].clusters = 4;
+  // The target mode too: the config holds the target, and the cook searches the same values.
+  c.objects["Ground"].target = cook::QualityTarget{cook::QualityTarget::Kind::psnr, 45.0};
   ASSERT_FALSE(s.propose(c));
   ASSERT_TRUE(settle(s));
   const fs::path config = o.work_dir / "saved" / "cook.json";
@@ -237,6 +245,11 @@ TEST(EditorSession, ASavedConfigCooksTheSameBytesAsTheEditor) {
   EXPECT_EQ(state->clusters, 3u);
   ASSERT_EQ(state->objects.count("Sphere"), 1u);
   EXPECT_EQ(state->objects.at("Sphere").clusters, 4u);
+  ASSERT_TRUE(state->objects.count("Ground") && state->objects.at("Ground").target);
+  EXPECT_EQ(state->objects.at("Ground").target->value, 45.0);
+  for (const cook::CookObjectReport& obj : report.objects) {
+    EXPECT_EQ(obj.encodings[0].target.has_value(), obj.name == "Ground") << obj.name;
+  }
 }
 
 TEST(EditorSession, ABadSceneIsAFailureNotACrash) {

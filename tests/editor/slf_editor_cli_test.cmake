@@ -16,13 +16,14 @@ file(WRITE ${WORK_DIR}/script.json [=[
 [
   { "clusters": 3, "sparsity": [6, 3, 2], "objects": { "Sphere": { "error": 0.001 } } },
   { "error_view": "heat_map" },
-  { "error_view": "off", "camera": { "yaw": 0.2, "zoom": 1.1 } }
+  { "error_view": "off", "camera": { "yaw": 0.2, "zoom": 1.1 } },
+  { "objects": { "Ground": { "target_psnr": 50 } } }
 ]
 ]=])
 run("scripted run" ${SLF_EDITOR} ${SCENE} --config ${WORK_DIR}/cook.json --work ${WORK_DIR}/work --views ceob,cpca,sh,reference
     --size 96x64 --reference-spp 4 --script ${WORK_DIR}/script.json --screenshot ${WORK_DIR}/compare.png --stats ${WORK_DIR}/stats.json)
 message(STATUS "${out}")
-foreach(step "open: settled" "step 1: settled" "step 3: settled" "wrote ${WORK_DIR}/compare.png")
+foreach(step "open: settled" "step 1: settled" "step 3: settled" "step 4: settled" "wrote ${WORK_DIR}/compare.png")
   string(FIND "${out}" "${step}" at)
   if(at LESS 0)
     message(FATAL_ERROR "slf_editor_cli: the run did not report '${step}':\n${out}")
@@ -60,6 +61,33 @@ if(frames LESS 10)
   message(FATAL_ERROR "slf_editor_cli: only ${frames} frames timed")
 endif()
 message(STATUS "slf_editor_cli: ${frames} frames, p95 ${p95} ms")
+
+# The target mode (step 4): the Ground's CEOB and CPCA encodings were searched to at least
+# 50 dB; SH cannot reach it, and says so. slf-cook below reproduces the same bytes from the
+# saved state, which holds the target, not the values found.
+foreach(check "0;true" "1;true" "2;false")
+  list(GET check 0 v)
+  list(GET check 1 want)
+  string(JSON met GET "${stats}" views ${v} objects 1 target met)
+  string(JSON trials GET "${stats}" views ${v} objects 1 target trials)
+  string(JSON psnr GET "${stats}" views ${v} objects 1 psnr_eq5_rgb)
+  # CMake reads JSON booleans as ON / OFF.
+  if((met AND NOT want) OR (want AND NOT met) OR trials LESS 1)
+    message(FATAL_ERROR "slf_editor_cli: view ${v}: target met = ${met} after ${trials} trials at ${psnr} dB, expected ${want}")
+  endif()
+  if(want AND psnr LESS 50)
+    message(FATAL_ERROR "slf_editor_cli: view ${v}: the target of 50 dB is met at ${psnr} dB")
+  endif()
+  string(JSON sphere_target ERROR_VARIABLE none GET "${stats}" views ${v} objects 0 target)
+  if(NOT none)
+    message(FATAL_ERROR "slf_editor_cli: view ${v}: the Sphere has a target it was not given")
+  endif()
+endforeach()
+file(READ ${WORK_DIR}/work/editor-state.json state)
+string(JSON saved GET "${state}" objects Ground target_psnr)
+if(NOT saved EQUAL 50)
+  message(FATAL_ERROR "slf_editor_cli: the saved state lost the target:\n${state}")
+endif()
 
 # The same settings through slf-cook: the state the editor saved is a cook config.
 run("slf-cook with the editor's settings" ${SLF_COOK} ${SCENE} --config ${WORK_DIR}/work/editor-state.json --method ceob cpca sh
