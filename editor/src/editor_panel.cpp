@@ -451,6 +451,22 @@ std::optional<ParamIssue> EditorPanel::edit(const cook::CookSettings& draft) {
   return issue_;
 }
 
+namespace {
+
+// A setting as the controls show it, and its edit: the selected object's override where one is
+// selected (`ov`), else the scene-wide value.
+template <class T>
+T shown_value(const cook::ObjectOverrides* ov, std::optional<T> cook::ObjectOverrides::*field, const T& scene) {
+  return ov && (ov->*field) ? *(ov->*field) : scene;
+}
+template <class T>
+void set_value(cook::ObjectOverrides* ov, std::optional<T> cook::ObjectOverrides::*field, T& scene, T value) {
+  if (ov) ov->*field = value;
+  else scene = value;
+}
+
+} // namespace
+
 bool EditorPanel::edit_draft(cook::CookSettings& draft) {
   // Values the controls edit: the object's overrides, else the scene-wide settings.
   bool changed = false;
@@ -465,9 +481,7 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
   int tau = static_cast<int>(shown_ov.clusters.value_or(draft.clusters));
   if (ImGui::InputInt("tau (clusters)", &tau)) {
     changed = true;
-    const auto v = static_cast<std::size_t>(std::max(tau, 0));
-    if (ov) ov->clusters = v;
-    else draft.clusters = v;
+    set_value(ov, &cook::ObjectOverrides::clusters, draft.clusters, static_cast<std::size_t>(std::max(tau, 0)));
   }
   show_issue("clusters");
 
@@ -502,13 +516,12 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
   }
   show_issue("sparsity");
 
-  double eps = ov && ov->epsilon ? *ov->epsilon : draft.epsilon;
+  double eps = shown_value(ov, &cook::ObjectOverrides::epsilon, draft.epsilon);
   // epsilon is relative to the scene's brightest light (docs/codecs.md), so useful values can be
   // 1e-5 or less where small lights are bright: typed (1e-4 reads), shown to 4 digits.
   if (ImGui::InputDouble("epsilon (CEOB error)", &eps, 0.0, 0.0, "%.4g")) {
     changed = true;
-    if (ov) ov->epsilon = eps;
-    else draft.epsilon = eps;
+    set_value(ov, &cook::ObjectOverrides::epsilon, draft.epsilon, eps);
   }
   show_issue("error");
 
@@ -536,19 +549,27 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
   show_issue("target_psnr");
   show_issue("budget");
 
-  if (!ov) {
-    if (ImGui::InputDouble("training fraction (CEOB)", &draft.train_fraction, 0.05, 0.1, "%.2f")) changed = true;
-    show_issue("train_fraction");
-    changed |= ImGui::Checkbox("chroma at half angular resolution", &draft.chroma_subsample);
-    show_issue("chroma_subsample");
-  } else if (ImGui::Button("Clear this object's overrides")) {
+  double fraction = shown_value(ov, &cook::ObjectOverrides::train_fraction, draft.train_fraction);
+  if (ImGui::InputDouble("training fraction (CEOB)", &fraction, 0.05, 0.1, "%.2f")) {
+    changed = true;
+    set_value(ov, &cook::ObjectOverrides::train_fraction, draft.train_fraction, fraction);
+  }
+  show_issue("train_fraction");
+  bool chroma = shown_value(ov, &cook::ObjectOverrides::chroma_subsample, draft.chroma_subsample);
+  if (ImGui::Checkbox("chroma at half angular resolution", &chroma)) {
+    changed = true;
+    set_value(ov, &cook::ObjectOverrides::chroma_subsample, draft.chroma_subsample, chroma);
+  }
+  show_issue("chroma_subsample");
+  if (ov && ImGui::Button("Clear this object's overrides")) {
     draft.objects.erase(object_);
     changed = true;
   }
   // An object with no override left is no entry (the config stays minimal).
   for (auto it = draft.objects.begin(); it != draft.objects.end();) {
     const cook::ObjectOverrides& o = it->second;
-    if (!o.resolution && !o.spp && !o.clusters && !o.exemplars && !o.sparsity && !o.epsilon && !o.target)
+    if (!o.resolution && !o.spp && !o.clusters && !o.exemplars && !o.sparsity && !o.epsilon && !o.target && !o.train_fraction &&
+        !o.chroma_subsample)
       it = draft.objects.erase(it);
     else ++it;
   }

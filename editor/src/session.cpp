@@ -21,8 +21,8 @@ namespace fs = std::filesystem;
 constexpr const char* kStateFile = "editor-state.json";
 
 // The plane's HRDF size as encoded: chroma at half resolution when subsampled (encode_object.h).
-std::size_t plane_size(const cook::CookSettings& s, int plane) {
-  if (plane > 0 && s.chroma_subsample) return static_cast<std::size_t>(std::max(1, s.bake.m1 / 2)) * std::max(1, s.bake.m2 / 2);
+std::size_t plane_size(const cook::CookSettings& s, int plane, bool chroma_subsample) {
+  if (plane > 0 && chroma_subsample) return static_cast<std::size_t>(std::max(1, s.bake.m1 / 2)) * std::max(1, s.bake.m2 / 2);
   return static_cast<std::size_t>(s.bake.m1) * s.bake.m2;
 }
 
@@ -63,17 +63,18 @@ std::optional<ParamIssue> Session::validate(const cook::CookSettings& s) const {
   }
   // Per object: its effective tau, k and t against what its HRDFs allow.
   auto check_object = [&](const std::string& at, const SceneObjectInfo& o, std::size_t clusters,
-                          std::optional<std::uint32_t> k, std::optional<std::array<std::uint32_t, 3>> t) -> std::optional<ParamIssue> {
+                          std::optional<std::uint32_t> k, std::optional<std::array<std::uint32_t, 3>> t,
+                          bool chroma) -> std::optional<ParamIssue> {
     if (o.hrdfs > 0 && clusters > o.hrdfs)
       return ParamIssue{at + "clusters", fmt::format("tau = {} is more clusters than object '{}' has HRDFs ({})", clusters, o.name, o.hrdfs)};
     if (o.hrdfs > 0 && k && *k > o.hrdfs)
       return ParamIssue{at + "exemplars", fmt::format("k = {} is more than object '{}' has HRDFs ({}), so more than any cluster", *k, o.name, o.hrdfs)};
     if (t)
       for (int p = 0; p < 3; ++p)
-        if ((*t)[p] > plane_size(s, p))
+        if ((*t)[p] > plane_size(s, p, chroma))
           return ParamIssue{fmt::format("{}sparsity[{}]", at, p),
-                            fmt::format("t = {} is more coefficients than the plane's {} directions ({}x{}{})", (*t)[p], plane_size(s, p),
-                                        s.bake.m1, s.bake.m2, p > 0 && s.chroma_subsample ? ", halved for chroma" : "")};
+                            fmt::format("t = {} is more coefficients than the plane's {} directions ({}x{}{})", (*t)[p],
+                                        plane_size(s, p, chroma), s.bake.m1, s.bake.m2, p > 0 && chroma ? ", halved for chroma" : "")};
     return std::nullopt;
   };
   for (const SceneObjectInfo& o : objects_) {
@@ -81,14 +82,20 @@ std::optional<ParamIssue> Session::validate(const cook::CookSettings& s) const {
     const cook::ObjectOverrides none;
     const cook::ObjectOverrides& ov = it == s.objects.end() ? none : it->second;
     const bool own_clusters = ov.clusters.has_value(), own_k = ov.exemplars.has_value(), own_t = ov.sparsity.has_value();
-    // Named by the key that set the value: the object's override, else the scene-wide one.
-    if (auto issue = check_object(own_clusters ? "objects." + o.name + "." : "", o, ov.clusters.value_or(s.clusters), std::nullopt, std::nullopt))
+    const bool chroma = ov.chroma_subsample.value_or(s.chroma_subsample);
+    // Named by the key that set the value: the object's override, else the scene-wide one (t
+    // is the object's when its own t or its own chroma subsampling makes it too large).
+    if (auto issue = check_object(own_clusters ? "objects." + o.name + "." : "", o, ov.clusters.value_or(s.clusters), std::nullopt,
+                                  std::nullopt, chroma))
       return issue;
-    if (auto issue = check_object(own_k ? "objects." + o.name + "." : "", o, 0, own_k ? ov.exemplars : s.exemplars, std::nullopt)) return issue;
-    if (auto issue = check_object(own_t ? "objects." + o.name + "." : "", o, 0, std::nullopt, own_t ? ov.sparsity : s.sparsity)) return issue;
+    if (auto issue = check_object(own_k ? "objects." + o.name + "." : "", o, 0, own_k ? ov.exemplars : s.exemplars, std::nullopt, chroma))
+      return issue;
+    const bool own_plane = own_t || (ov.chroma_subsample && *ov.chroma_subsample != s.chroma_subsample);
+    if (auto issue = check_object(own_plane ? "objects." + o.name + "." : "", o, 0, std::nullopt, own_t ? ov.sparsity : s.sparsity, chroma))
+      return issue;
   }
   if (objects_.empty() && s.sparsity)
-    if (auto issue = check_object("", SceneObjectInfo{}, 0, std::nullopt, s.sparsity)) return issue;
+    if (auto issue = check_object("", SceneObjectInfo{}, 0, std::nullopt, s.sparsity, s.chroma_subsample)) return issue;
   for (const auto& entry : s.objects) { // no structured binding: clang 14 cannot capture one
     const std::string& name = entry.first;
     const bool known = objects_.empty() || std::any_of(objects_.begin(), objects_.end(), [&](const SceneObjectInfo& o) { return o.name == name; });

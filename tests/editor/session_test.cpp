@@ -149,6 +149,12 @@ TEST(EditorSession, AnInvalidValueIsRefusedWithItsMessageAndChangesNothing) {
   c.objects["NoSuchObject"].clusters = 2;
   refused(c, "objects.NoSuchObject", "no object");
   c = good;
+  c.objects[smallest].chroma_subsample = true; // that object's chroma at 4 x 2 = 8 directions
+  c.sparsity = std::array<std::uint32_t, 3>{4, 9, 2};
+  refused(c, "objects." + smallest + ".sparsity[1]", "halved for chroma");
+  c.objects[smallest].chroma_subsample.reset();
+  EXPECT_FALSE(s.validate(c)); // 9 of 32 directions is fine without it
+  c = good;
   c.target = cook::QualityTarget{cook::QualityTarget::Kind::psnr, 0.0};
   refused(c, "target_psnr", "out of range");
   c = good;

@@ -57,11 +57,13 @@ struct ObjectSettings {
   std::optional<std::array<std::uint32_t, 3>> sparsity; // unset: the defaults (encode_params)
   double epsilon;
   std::optional<QualityTarget> target;
+  double train_fraction;
+  bool chroma_subsample;
   BakeParams bake;
 };
 
 ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
-  ObjectSettings o{s.clusters, s.exemplars, s.sparsity, s.epsilon, s.target, s.bake};
+  ObjectSettings o{s.clusters, s.exemplars, s.sparsity, s.epsilon, s.target, s.train_fraction, s.chroma_subsample, s.bake};
   o.bake.seed = s.seed;
   o.bake.threads = s.threads;
   const auto it = s.objects.find(name);
@@ -72,6 +74,8 @@ ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
   if (v.sparsity) o.sparsity = *v.sparsity;
   if (v.epsilon) o.epsilon = *v.epsilon;
   if (v.target) o.target = v.target;
+  if (v.train_fraction) o.train_fraction = *v.train_fraction;
+  if (v.chroma_subsample) o.chroma_subsample = *v.chroma_subsample;
   if (v.spp) o.bake.incident_samples = *v.spp;
   return o;
 }
@@ -92,8 +96,8 @@ ObjectEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o,
                        .epsilon = o.epsilon});
     c.storage_fp16 = true;
     // Only CEOB trains on a sample; the other methods keep their default, and so their cache keys.
-    if (method == Method::ceob) c.train_fraction = s.train_fraction;
-    p.planes[plane].subsample_2x = plane > 0 && s.chroma_subsample;
+    if (method == Method::ceob) c.train_fraction = o.train_fraction;
+    p.planes[plane].subsample_2x = plane > 0 && o.chroma_subsample;
   }
   return p;
 }
@@ -152,6 +156,8 @@ void check_cook_values(const CookSettings& s) {
     if (o.epsilon && !(*o.epsilon >= 0.0 && *o.epsilon <= 1.0))
       bad_setting(at + ".error", fmt::format("{} is out of range [0, 1]", *o.epsilon));
     if (o.target) check_target(at + ".", *o.target);
+    if (o.train_fraction && !(*o.train_fraction > 0.0 && *o.train_fraction <= 1.0))
+      bad_setting(at + ".train_fraction", fmt::format("{} is out of range (0, 1]", *o.train_fraction));
   }
 }
 

@@ -134,6 +134,8 @@ ObjectOverrides read_object(Reader& r, const std::string& scope) {
   o.exemplars = r.integer<std::uint32_t>("exemplars");
   o.sparsity = r.sparsity("sparsity");
   o.epsilon = r.number("error");
+  o.train_fraction = r.number("train_fraction");
+  o.chroma_subsample = r.boolean("chroma_subsample");
   o.target = read_target(r, scope);
   r.reject_unknown();
   return o;
@@ -307,6 +309,8 @@ std::string cook_config_json(const CookSettings& s, const fs::path& config_dir, 
       if (o.exemplars) e["exemplars"] = *o.exemplars;
       if (o.sparsity) e["sparsity"] = sparsity_json(*o.sparsity);
       if (o.epsilon) e["error"] = *o.epsilon;
+      if (o.train_fraction) e["train_fraction"] = *o.train_fraction;
+      if (o.chroma_subsample) e["chroma_subsample"] = *o.chroma_subsample;
       if (o.target) put_target(e, *o.target);
       objects[name] = e;
     }

@@ -232,6 +232,18 @@ TEST_F(CookTest, CachesSkipExactlyTheWorkWhoseInputsDidNotChange) {
   const CookReport single = cook_scene(one);
   EXPECT_EQ(single.bakes, 0u);
   EXPECT_EQ(single.encodes, 1u);
+  // ... the training fraction and chroma subsampling too; the Floor alone gets half-resolution
+  // chroma planes.
+  CookSettings own = s;
+  own.objects["Floor"].train_fraction = 0.75;
+  EXPECT_EQ(cook_scene(own).encodes, 1u);
+  own.objects["Floor"].chroma_subsample = true;
+  EXPECT_EQ(cook_scene(own).encodes, 1u);
+  const Result<SlfAsset> sub = load_asset(dir_ / "out" / "scene.slf");
+  ASSERT_TRUE(sub.ok());
+  EXPECT_EQ(sub.value().objects[0].planes[1].encoded.subsample, 2);
+  EXPECT_EQ(sub.value().objects[0].planes[0].encoded.subsample, 1);
+  EXPECT_EQ(sub.value().objects[1].planes[1].encoded.subsample, 1);
 
   CookSettings bake = s; // a bake parameter: re-bake (and so re-encode) everything
   bake.bake.incident_samples = 4;

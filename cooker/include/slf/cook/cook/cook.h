@@ -48,6 +48,8 @@ struct ObjectOverrides {
   std::optional<std::uint32_t> exemplars;
   std::optional<std::array<std::uint32_t, 3>> sparsity;
   std::optional<double> epsilon;
+  std::optional<double> train_fraction; // CEOB's, for this object's clusters
+  std::optional<bool> chroma_subsample;
   // The target mode (target_search.h): this object's own target, which replaces the scene's
   // (of either kind). Then epsilon (CEOB) or t (the others) is searched, t being the cap.
   std::optional<QualityTarget> target;
