@@ -412,6 +412,8 @@ std::string EditorPanel::stats_json() const {
               {"dropped_results", session_.dropped_results()},
               {"errors", errors()},
               {"wipe", views_.wipe},
+              {"flipped", views_.flipped},
+              {"camera", {{"yaw", orbit_.yaw}, {"pitch", orbit_.pitch}, {"distance", orbit_.distance}}},
               {"error_view", views_.error == ErrorView::off ? "off" : views_.error == ErrorView::difference ? "difference" : "heat_map"}};
   return doc.dump(2);
 }
@@ -670,7 +672,8 @@ void EditorPanel::draw_controls() {
     v.flip_method = flip;
     changed = true;
   }
-  if (!io.WantTextInput && ImGui::IsKeyPressed('F')) { // GLFW key codes of letters are their ASCII capitals
+  // GLFW key codes of letters are their ASCII capitals. No key repeat: holding F flips once.
+  if (!io.WantTextInput && ImGui::IsKeyPressed('F', false)) {
     v.flipped = !v.flipped;
     changed = true;
   }
@@ -728,7 +731,7 @@ void EditorPanel::draw_views() {
     const auto l = static_cast<std::size_t>(std::clamp(views_.wipe_left, 0, static_cast<int>(slots_.size()) - 1));
     const auto r = static_cast<std::size_t>(std::clamp(views_.wipe_right, 0, static_cast<int>(slots_.size()) - 1));
     const ImVec2 at = ImGui::GetCursorScreenPos();
-    ImGui::InvisibleButton("wipe", size);
+    ImGui::InvisibleButton("wipe", size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
     hovered = ImGui::IsItemHovered();
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const float x = views_.wipe_x;
@@ -741,8 +744,13 @@ void EditorPanel::draw_views() {
   } else {
     for (std::size_t i = 0; i < slots_.size(); ++i) {
       ImGui::BeginGroup();
-      ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(slots_[i]->texture)), size);
+      // An invisible button under the image takes the drag, so it orbits the camera instead of
+      // moving the window (ImGui drags a window by any empty part of it).
+      const ImVec2 at = ImGui::GetCursorScreenPos();
+      ImGui::InvisibleButton(fmt::format("view{}", i).c_str(), size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
       hovered |= ImGui::IsItemHovered();
+      ImGui::GetWindowDrawList()->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(slots_[i]->texture)), at,
+                                           ImVec2(at.x + size.x, at.y + size.y));
       ImGui::TextUnformatted(caption(i).c_str());
       ImGui::EndGroup();
       if (i % 2 == 0 && i + 1 < slots_.size()) ImGui::SameLine();

@@ -48,7 +48,7 @@ constexpr const char* kTool = "slf-editor";
 
 struct Options {
   std::string scene, config, work, cache, views = "ceob,cpca,sh,reference", size = "320x240";
-  std::string script, screenshot, stats, ui_screenshot;
+  std::string script, screenshot, stats, ui_screenshot, window_stats;
   int reference_spp = 64;
   double debounce = 0.3, timeout = 900.0, quit_after = 0.0;
 };
@@ -330,6 +330,16 @@ int window(const Options& o) {
       glfwSwapBuffers(win);
     }
     if (session) session->save_state();
+    if (panel && !o.window_stats.empty()) {
+      // What the window's input did, for tests and bug reports: the statistics --stats writes,
+      // with the camera and the view settings, as the window closes.
+      const std::string text = panel->stats_json() + "\n";
+      try {
+        cook::write_file_atomically(o.window_stats, std::as_bytes(std::span(text.data(), text.size())));
+      } catch (const std::exception& e) {
+        status = tools::fail(kTool, ExitCode::io, e.what());
+      }
+    }
     if (!dropped.empty()) {
       scene = std::exchange(dropped, {});
     }
@@ -362,6 +372,7 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", o.screenshot, "Headless: save the compare view (.png tone mapped, .pfm/.exr linear)");
   app.add_option("--ui-screenshot", o.ui_screenshot, "Headless: save the whole panel as ImGui draws it (.png)");
   app.add_option("--stats", o.stats, "Headless: write the per-view statistics and frame times as JSON");
+  app.add_option("--window-stats", o.window_stats, "Window: write the statistics (camera and views included) when it closes");
   app.add_option("--quit-after", o.quit_after, "Window: close after this many seconds, as if the user had (0: never)")
       ->check(CLI::Range(0.0, 1e6));
   app.add_option("--timeout", o.timeout, "Headless: fail a step that has not settled after this many seconds")->check(CLI::Range(1.0, 1e6));
