@@ -563,6 +563,21 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
     set_value(ov, &cook::ObjectOverrides::chroma_subsample, draft.chroma_subsample, chroma);
   }
   show_issue("chroma_subsample");
+  if (ov) {
+    // The object's own method: every view (and the cooked asset of every method) shows this
+    // object in it, e.g. an emitter in CPCA beside glossy objects in CEOB.
+    int own = ov->method ? 1 + static_cast<int>(*ov->method) : 0;
+    std::string items = "as each view";
+    items.push_back('\0');
+    for (const Method m : {Method::ceob, Method::cpca, Method::sh, Method::ksvd}) {
+      items += method_traits(m).display_name;
+      items.push_back('\0');
+    }
+    if (ImGui::Combo("method (this object)", &own, items.c_str())) {
+      changed = true;
+      ov->method = own == 0 ? std::nullopt : std::optional<Method>(static_cast<Method>(own - 1));
+    }
+  }
   if (ov && ImGui::Button("Clear this object's overrides")) {
     draft.objects.erase(object_);
     changed = true;
@@ -571,7 +586,7 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
   for (auto it = draft.objects.begin(); it != draft.objects.end();) {
     const cook::ObjectOverrides& o = it->second;
     if (!o.resolution && !o.spp && !o.clusters && !o.exemplars && !o.sparsity && !o.epsilon && !o.target && !o.train_fraction &&
-        !o.chroma_subsample)
+        !o.chroma_subsample && !o.method)
       it = draft.objects.erase(it);
     else ++it;
   }

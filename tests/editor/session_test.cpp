@@ -258,6 +258,26 @@ TEST(EditorSession, ASavedConfigCooksTheSameBytesAsTheEditor) {
   }
 }
 
+// An object's own method: every view shows that object in it, the others in the view's method.
+TEST(EditorSession, AnObjectsOwnMethodIsWhatEveryViewShowsOfIt) {
+  Session s(small_session("own_method", {Method::cpca, Method::sh}));
+  ASSERT_TRUE(settle(s));
+  cook::CookSettings c = s.settings();
+  c.objects["Ground"].method = Method::sh;
+  ASSERT_FALSE(s.propose(c));
+  ASSERT_TRUE(settle(s));
+  for (const Method m : {Method::cpca, Method::sh}) {
+    const LogEntry* e = s.current(m);
+    ASSERT_NE(e, nullptr);
+    for (const cook::CookObjectReport& o : e->encoding.report.objects) {
+      ASSERT_EQ(o.encodings.size(), 1u);
+      EXPECT_EQ(o.encodings[0].method, o.name == "Ground" ? Method::sh : m) << o.name << " in the " << method_name(m) << " view";
+    }
+  }
+  // Saved, it is the config's objects.Ground.method.
+  EXPECT_NE(s.config_json({}).find("\"method\": \"sh\""), std::string::npos) << s.config_json({});
+}
+
 TEST(EditorSession, ABadSceneIsAFailureNotACrash) {
   SessionOptions o = small_session("bad_scene");
   o.scene = o.work_dir / "broken.gltf";

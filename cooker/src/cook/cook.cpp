@@ -59,11 +59,13 @@ struct ObjectSettings {
   std::optional<QualityTarget> target;
   double train_fraction;
   bool chroma_subsample;
+  std::optional<Method> method; // the object's own, for every asset
   BakeParams bake;
 };
 
 ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
-  ObjectSettings o{s.clusters, s.exemplars, s.sparsity, s.epsilon, s.target, s.train_fraction, s.chroma_subsample, s.bake};
+  ObjectSettings o{s.clusters,       s.exemplars,        s.sparsity, s.epsilon, s.target,
+                   s.train_fraction, s.chroma_subsample, std::nullopt, s.bake};
   o.bake.seed = s.seed;
   o.bake.threads = s.threads;
   const auto it = s.objects.find(name);
@@ -76,6 +78,7 @@ ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
   if (v.target) o.target = v.target;
   if (v.train_fraction) o.train_fraction = *v.train_fraction;
   if (v.chroma_subsample) o.chroma_subsample = *v.chroma_subsample;
+  o.method = v.method;
   if (v.spp) o.bake.incident_samples = *v.spp;
   return o;
 }
@@ -334,7 +337,9 @@ private:
       const ObjectWork& w = work_[o];
       if (!w.baked) continue;
       for (std::size_t m = 0; m < s_.methods.size(); ++m) {
-        Job j{o, m, encode_params(s_, w.settings, s_.methods[m], w.raw.n), {}, std::nullopt, w.settings.target};
+        // An object's own method replaces each listed one; it is encoded once (encode()).
+        const Method method = w.settings.method.value_or(s_.methods[m]);
+        Job j{o, m, encode_params(s_, w.settings, method, w.raw.n), {}, std::nullopt, w.settings.target};
         if (m == 0 && j.params.clusters != w.settings.clusters)
           report_.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
                                                  w.samples.name, w.raw.n, w.settings.clusters, j.params.clusters));
@@ -343,7 +348,7 @@ private:
           j.key = detail::encoding_cache_key(w.raw_key, j.params);
           j.cached = detail::load_encoding(s_.cache_dir, j.key, w.samples.name);
         }
-        if (!j.cached && codec_for(s_.methods[m]).uses_clusters()) needs_clusters_[o] = true;
+        if (!j.cached && codec_for(method).uses_clusters()) needs_clusters_[o] = true;
         jobs_.push_back(std::move(j));
       }
     }
@@ -440,7 +445,7 @@ private:
   // one knob value; the chosen trial's params replace the job's.
   SlfObject encode_to_target(Job& j, const ObjectWork& w, const std::string& item, std::size_t i,
                              CookObjectReport::Encoding& enc) {
-    const Method method = s_.methods[j.method];
+    const Method method = j.params.method;
     const QualityTarget target = *j.target;
     std::vector<SlfObject> results; // per trial (kept: the search chooses among them at the end)
     std::vector<ObjectEncodeParams> tried;
@@ -513,13 +518,25 @@ private:
     for (std::size_t i = 0; i < jobs_.size(); ++i) {
       Job& j = jobs_[i];
       const ObjectWork& w = work_[j.object];
-      const Method method = s_.methods[j.method];
+      const Method method = j.params.method;
       const std::string item = fmt::format("{} {}", w.samples.name, method_name(method));
       CookObjectReport::Encoding enc;
       enc.method = method;
       enc.raw_bytes = raw_bytes_fp16(w.raw);
 
       SlfObject object;
+      // An object with its own method has the same job for every listed method: the first one's
+      // result serves the others.
+      const auto begin = jobs_.begin(), here = jobs_.begin() + static_cast<std::ptrdiff_t>(i);
+      const auto same = std::find_if(begin, here, [&](const Job& k) { return k.object == j.object && k.params.method == method; });
+      if (w.settings.method && same != here) {
+        j.params = same->params;
+        report_.objects[j.object].encodings.push_back(report_.objects[j.object].encodings[same->method]);
+        asset_object_[j.method][j.object] = static_cast<std::uint32_t>(assets_[j.method].objects.size());
+        assets_[j.method].objects.push_back(assets_[same->method].objects[asset_object_[same->method][j.object]]);
+        step("encode", item, i + 1, jobs_.size());
+        continue;
+      }
       if (j.target) {
         object = encode_to_target(j, w, item, i, enc);
       } else if (j.cached) {

@@ -136,6 +136,11 @@ ObjectOverrides read_object(Reader& r, const std::string& scope) {
   o.epsilon = r.number("error");
   o.train_fraction = r.number("train_fraction");
   o.chroma_subsample = r.boolean("chroma_subsample");
+  if (const auto name = r.string("method")) {
+    const Codec* c = find_codec(*name);
+    if (!c) r.fail(scope + "method", fmt::format("unknown method '{}' ({})", *name, method_names()));
+    o.method = c->method();
+  }
   o.target = read_target(r, scope);
   r.reject_unknown();
   return o;
@@ -311,6 +316,7 @@ std::string cook_config_json(const CookSettings& s, const fs::path& config_dir, 
       if (o.epsilon) e["error"] = *o.epsilon;
       if (o.train_fraction) e["train_fraction"] = *o.train_fraction;
       if (o.chroma_subsample) e["chroma_subsample"] = *o.chroma_subsample;
+      if (o.method) e["method"] = std::string(method_traits(*o.method).name);
       if (o.target) put_target(e, *o.target);
       objects[name] = e;
     }

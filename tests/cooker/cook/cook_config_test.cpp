@@ -30,7 +30,8 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
     "placement": "vertex", "environment": [0.5, 1, 2], "seed": 99, "threads": 2,
     "cache": "cache", "output": "/abs/out", "report": "r.json", "quiet": true, "target_psnr": 48.5,
     "objects": {"Floor": {"resolution": 40, "spp": 12, "clusters": 2, "exemplars": 3, "sparsity": 4, "error": 0.5,
-                          "budget": 5000, "train_fraction": 0.75, "chroma_subsample": false}}
+                          "budget": 5000, "train_fraction": 0.75, "chroma_subsample": false,
+                          "method": "sh"}}
   })",
                     "/cfg/cook.json", s, &cli);
   EXPECT_EQ(s.methods, (std::vector<Method>{Method::cpca, Method::sh}));
@@ -70,6 +71,7 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
   EXPECT_EQ(f.target->value, 5000.0);
   EXPECT_EQ(f.train_fraction, 0.75);
   EXPECT_EQ(f.chroma_subsample, false);
+  EXPECT_EQ(f.method, Method::sh);
   EXPECT_NO_THROW(check_cook_settings([&] { CookSettings c = s; c.output_dir = "/o"; return c; }()));
 }
 
@@ -123,6 +125,7 @@ TEST(CookConfig, MistakesNameTheFileAndTheKey) {
       {R"({"objects": {"Floor": {"target_psnr": 500}}})", "objects.Floor.target_psnr", "out of range"},
       {R"({"objects": {"Floor": {"train_fraction": 1.5}}})", "objects.Floor.train_fraction", "out of range (0, 1]"},
       {R"({"objects": {"Floor": {"chroma_subsample": "yes"}}})", "objects.Floor.chroma_subsample", "true or false"},
+      {R"({"objects": {"Floor": {"method": "jpeg"}}})", "objects.Floor.method", "unknown method 'jpeg'"},
       {R"({"objects": {"Floor": {"target_psnr": 40, "budget": 9}}})", "objects.Floor.budget", "not both"},
       {R"([1, 2])", "(top level)", "must be a JSON object"},
   };
@@ -176,6 +179,7 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   s.objects["Ring"].target = QualityTarget{QualityTarget::Kind::bytes, 123456.0};
   s.objects["Ring"].train_fraction = 0.125;
   s.objects["Ring"].chroma_subsample = false;
+  s.objects["Ring"].method = Method::cpca;
   CookCliConfig cli;
   cli.output = "/elsewhere/out";
   cli.report = "/cfg/r/report.json";
@@ -224,6 +228,8 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   EXPECT_FALSE(back.objects["Floor"].target);
   EXPECT_EQ(back.objects["Ring"].train_fraction, 0.125);
   EXPECT_EQ(back.objects["Ring"].chroma_subsample, false);
+  EXPECT_EQ(back.objects["Ring"].method, Method::cpca);
+  EXPECT_FALSE(back.objects["Floor"].method);
   EXPECT_FALSE(back.objects["Floor"].train_fraction);
   EXPECT_FALSE(back.objects["Floor"].chroma_subsample);
   // Defaults left unset stay unset: the method's own k and t.

@@ -365,6 +365,39 @@ TEST_F(CookTest, TargetModeMeetsItsTargetAndTheChosenSettingsReproduceTheAsset) 
   }
 }
 
+// An object's own method: every asset of the cook holds that object in it, encoded once; the
+// other objects follow the asset's method.
+TEST_F(CookTest, AnObjectsOwnMethodAppliesInEveryAsset) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings s = small_settings(scene, dir_ / "out");
+  s.methods = {Method::ceob, Method::sh};
+  s.objects["Box"].method = Method::cpca;
+  const CookReport r = cook_scene(s);
+  EXPECT_EQ(r.encodes, 3u); // Floor CEOB, Floor SH, Box CPCA once
+  ASSERT_EQ(r.objects.size(), 2u);
+  ASSERT_EQ(r.objects[1].encodings.size(), 2u);
+  EXPECT_EQ(r.objects[0].encodings[0].method, Method::ceob);
+  EXPECT_EQ(r.objects[0].encodings[1].method, Method::sh);
+  for (const auto& e : r.objects[1].encodings) EXPECT_EQ(e.method, Method::cpca);
+  EXPECT_EQ(r.objects[1].encodings[0].total_bytes(), r.objects[1].encodings[1].total_bytes());
+  for (const char* f : {"scene.ceob.slf", "scene.sh.slf"}) {
+    EXPECT_TRUE(validate_file(dir_ / "out" / f).empty()) << f;
+    const Result<SlfAsset> a = load_asset(dir_ / "out" / f);
+    ASSERT_TRUE(a.ok()) << f;
+    EXPECT_EQ(a.value().objects[1].planes[0].encoded.method, Method::cpca) << f;
+    EXPECT_NE(a.value().objects[0].planes[0].encoded.method, Method::cpca) << f;
+  }
+  // The same object, cooked on its own as CPCA, has the same encoding.
+  CookSettings alone = small_settings(scene, dir_ / "alone");
+  alone.methods = {Method::cpca};
+  cook_scene(alone);
+  const Result<SlfAsset> a = load_asset(dir_ / "out" / "scene.ceob.slf");
+  const Result<SlfAsset> b = load_asset(dir_ / "alone" / "scene.slf");
+  ASSERT_TRUE(a.ok() && b.ok());
+  for (int p = 0; p < 3; ++p)
+    EXPECT_EQ(a.value().objects[1].planes[p].encoded.coefficients, b.value().objects[1].planes[p].encoded.coefficients);
+}
+
 TEST_F(CookTest, CookedGltfReferencesTheAssetAndKeepsTheInput) {
   const fs::path scene = write_scene(dir_ / "in");
   CookSettings s = small_settings(scene, dir_ / "out");

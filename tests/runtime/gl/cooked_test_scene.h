@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -56,6 +57,7 @@ struct CookQuality {
   bool fine = false;
   bool with_box = true;
   double floor_roughness = 0.3;
+  std::optional<Method> box_method; // the box's own method (a mixed asset), else the cook's
 };
 
 class SceneRenderTest : public cook::testing::TempDirTest {
@@ -85,6 +87,7 @@ protected:
       s.bake.cell_strata = 2;
       s.bake.incident_samples = 128;
     }
+    if (q.box_method) s.objects["Box"].method = *q.box_method;
     s.threads = 2;
     cook::cook_scene(s);
     return dir_ / "out" / "scene.gltf";

@@ -204,6 +204,24 @@ TEST_P(SceneRenderEveryMethod, RenderedViewMatchesTheCpuReferenceAlongTheSameRay
 INSTANTIATE_TEST_SUITE_P(EveryMethod, SceneRenderEveryMethod, ::testing::Values(Method::ceob, Method::cpca, Method::sh, Method::ksvd),
                          [](const auto& info) { return std::string(method_name(info.param)); });
 
+// A mixed asset (slf-cook's per-object method): each object is drawn with its own method's
+// program and matches the CPU reference of its own planes.
+TEST_F(SceneRenderTest, AMixedAssetDrawsEachObjectWithItsOwnMethod) {
+  SLF_REQUIRE_GL();
+  auto cs = load_cooked_scene(cook(Method::ceob, {.box_method = Method::sh}));
+  ASSERT_TRUE(cs) << cs.error();
+  auto asset = load_asset(cs.value().slf);
+  ASSERT_TRUE(asset);
+  ASSERT_EQ(asset.value().objects.size(), 2u);
+  EXPECT_EQ(asset.value().objects[0].planes[0].encoded.method, Method::ceob);
+  EXPECT_EQ(asset.value().objects[1].planes[0].encoded.method, Method::sh);
+  const cook::PinholeCamera cam = test_camera();
+  const Comparison c = compare_view(cs.value(), render(cs.value(), cam, nearest()), cam, false);
+  ASSERT_GT(c.pixels, 2000);
+  EXPECT_LT(c.mismatches, c.pixels / 50) << c.mismatches << " of " << c.pixels << " pixels differ";
+  EXPECT_LT(c.mean_error, 1e-3 * c.max_value) << "mean |GPU - CPU| " << c.mean_error;
+}
+
 // The runtime must decode in the bake's frames: the stored (generated) tangents match the CPU
 // reference, while frames from the normal alone (what a renderer that derives its own
 // tangents gets) differ measurably on the glossy floor.

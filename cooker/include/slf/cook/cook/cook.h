@@ -50,6 +50,9 @@ struct ObjectOverrides {
   std::optional<double> epsilon;
   std::optional<double> train_fraction; // CEOB's, for this object's clusters
   std::optional<bool> chroma_subsample;
+  // This object's own method: in every asset of the cook (one per listed method) the object is
+  // encoded with it, once (an emitter in CPCA, the glossy objects in CEOB).
+  std::optional<Method> method;
   // The target mode (target_search.h): this object's own target, which replaces the scene's
   // (of either kind). Then epsilon (CEOB) or t (the others) is searched, t being the cap.
   std::optional<QualityTarget> target;
