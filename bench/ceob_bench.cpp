@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   std::size_t clusters = 8;
   std::uint32_t exemplars = 16;
   std::vector<std::uint32_t> sparsity{16, 8, 8};
-  double epsilon = 0.0, train_fraction = 0.5;
+  double epsilon = 0.0, train_fraction = 0.5, membership_tolerance = CodecParams{}.membership_tolerance;
   std::vector<double> then_errors;
   bool chroma_subsample = false, per_cluster = true;
   int threads = 0;
@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   app.add_option("--sparsity", sparsity, "t per plane (Y Cb Cr)")->expected(3)->capture_default_str();
   app.add_option("--error", epsilon, "epsilon")->capture_default_str();
   app.add_option("--train-fraction", train_fraction, "CEOB training fraction")->capture_default_str();
+  app.add_option("--membership-tolerance", membership_tolerance, "training stops when ||M - round(M)||^2 / n is below this")
+      ->capture_default_str();
   app.add_flag("--chroma-subsample", chroma_subsample, "encode Cb and Cr at half angular resolution");
   app.add_option("--then-error", then_errors,
                  "re-encode at these epsilons afterwards (an error slider: annealing is reused)")->delimiter(',');
@@ -66,6 +68,7 @@ int main(int argc, char** argv) {
     c = ceob_codec().resolve({.t = sparsity[static_cast<std::size_t>(p)], .k = exemplars, .epsilon = epsilon});
     c.storage_fp16 = true;
     c.train_fraction = train_fraction;
+    c.membership_tolerance = membership_tolerance;
     c.peak = raw.peak;
     params.planes[p].subsample_2x = p > 0 && chroma_subsample;
   }

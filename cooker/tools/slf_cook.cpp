@@ -69,8 +69,10 @@ void print_report(const CookReport& report) {
                                                                           : fmt::format("<= {} bytes", t.asked.value);
       const std::string chosen = e.method == Method::ceob ? fmt::format("error {:.6g}", e.epsilon)
                                                           : fmt::format("t {}/{}/{}", e.sparsity[0], e.sparsity[1], e.sparsity[2]);
-      fmt::print("{:<20} {:<5} {:<20} {:<22} {:>9.2f} dB {:>10} bytes  {} trials{}\n", o.name, method_name(e.method), asked,
-                 chosen, e.rgb.psnr_eq5, e.total_bytes(), t.trials.size(), t.met ? "" : "  NOT MET");
+      fmt::print("{:<20} {:<5} {:<20} {:<22} {:>9.2f} dB {:>10} bytes {:>6.1f}x  mean t {:.2f}/{:.2f}/{:.2f}  {} trials{}\n",
+                 o.name, method_name(e.method), asked, chosen, e.rgb.psnr_eq5, e.total_bytes(),
+                 static_cast<double>(e.raw_bytes) / static_cast<double>(std::max<std::size_t>(e.total_bytes(), 1)),
+                 e.mean_coefficients[0], e.mean_coefficients[1], e.mean_coefficients[2], t.trials.size(), t.met ? "" : "  NOT MET");
     }
   // LOD: what a streamer shows after each halving of the coefficients (RGB PSNR, Eq. 5).
   bool header = false;

@@ -65,14 +65,14 @@ for run in still driven; do
     || fail "$run run: exit $?: $(cat "$work/$run/run.txt")"
   [ -f "$work/$run/stats.json" ] || fail "$run run: no --window-stats written: $(cat "$work/$run/run.txt")"
 done
-python3 - "$work/still/stats.json" "$work/driven/stats.json" <<'PY' || fail "the window's input did not reach the panel"
-import json, sys
-still, driven = (json.load(open(f)) for f in sys.argv[1:3])
-a, b = still["camera"], driven["camera"]
+# The numbers, with the base system's grep and awk (no python on a fresh machine).
+value() { grep -o "\"$2\": [-0-9.eE+a-z]*" "$1" | head -1 | awk '{print $2}'; }
+yaw0=$(value "$work/still/stats.json" yaw) yaw1=$(value "$work/driven/stats.json" yaw)
+d0=$(value "$work/still/stats.json" distance) d1=$(value "$work/driven/stats.json" distance)
+f0=$(value "$work/still/stats.json" flipped) f1=$(value "$work/driven/stats.json" flipped)
+echo "slf_editor_window_test: yaw $yaw0 -> $yaw1, distance $d0 -> $d1, flipped $f0 -> $f1"
 # 110 px of drag at 0.005 rad/px turns the orbit by -0.55 rad; one wheel step zooms by 0.9.
-ok = abs((b["yaw"] - a["yaw"]) + 0.55) < 0.05 and abs(b["distance"] / a["distance"] - 0.9) < 1e-3
-ok = ok and not still["flipped"] and driven["flipped"]
-print("slf_editor_window_test: camera", a, "->", b, "; flipped", still["flipped"], "->", driven["flipped"])
-sys.exit(0 if ok else 1)
-PY
+awk -v a="$yaw0" -v b="$yaw1" 'BEGIN { d = b - a + 0.55; exit !(d < 0.05 && d > -0.05) }' || fail "the drag did not orbit the camera"
+awk -v a="$d0" -v b="$d1" 'BEGIN { r = b / a - 0.9; exit !(r < 0.001 && r > -0.001) }' || fail "the wheel did not zoom"
+[ "$f0" = false ] && [ "$f1" = true ] || fail "F did not flip view 1"
 echo "slf_editor_window_test: passed: $(grep -o 'closed after [0-9]* frames' "$work/out.txt"); drag, wheel and F reached the panel"

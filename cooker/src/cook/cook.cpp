@@ -555,6 +555,8 @@ private:
       std::array<EncodedPlane, 3> planes;
       for (int p = 0; p < 3; ++p) {
         enc.k_used[p] = object.planes[p].encoded.atoms;
+        const EncodedPlane& e = object.planes[p].encoded;
+        enc.mean_coefficients[p] = e.n() > 0 ? static_cast<double>(e.coefficients.size()) / static_cast<double>(e.n()) : 0.0;
         enc.planes[p] = metrics_of(object.planes[p].metrics);
         enc.bytes[p] = object.planes[p].metrics.bytes;
         planes[p] = object.planes[p].encoded;

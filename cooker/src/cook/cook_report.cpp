@@ -62,6 +62,7 @@ std::string cook_report_json(const CookReport& report) {
         json jp{{"k", e.k[p]},
                 {"k_used", e.k_used[p]},
                 {"t", e.sparsity[p]},
+                {"mean_t", e.mean_coefficients[p]},
                 {"raw_bytes", plane_raw},
                 {"bytes", e.bytes[p]},
                 {"ratio", static_cast<double>(plane_raw) / static_cast<double>(std::max<std::size_t>(e.bytes[p], 1))}};

@@ -298,11 +298,14 @@ TEST_F(CookTest, TargetModeMeetsItsTargetAndTheChosenSettingsReproduceTheAsset) 
       if (e.method == Method::ceob) {
         EXPECT_GT(e.epsilon, 0.0);
         EXPECT_EQ(e.sparsity, f.sparsity); // t stays the cap
+        EXPECT_LE(f.mean_coefficients[0], f.sparsity[0]);
+        EXPECT_LT(e.mean_coefficients[0], f.mean_coefficients[0]); // epsilon lets HRDFs stop early
       } else {
         EXPECT_LT(e.sparsity[0], f.sparsity[0]);
       }
     }
   EXPECT_NE(cook_report_json(r).find("\"target\""), std::string::npos);
+  EXPECT_NE(cook_report_json(r).find("\"mean_t\""), std::string::npos);
 
   // The chosen values, given explicitly, cook the same bytes.
   CookSettings pinned = base;

@@ -115,6 +115,9 @@ struct CookObjectReport {
     // near-constant HRDFs need one exemplar; Codec::train). For SH, its t basis functions.
     std::array<std::uint32_t, 3> k_used{};
     std::array<std::uint32_t, 3> sparsity{};
+    // Coefficients stored per HRDF, the mean per plane: t where epsilon = 0 (for CEOB, fewer
+    // only for exactly sparse HRDFs), fewer where epsilon lets an HRDF stop early.
+    std::array<double, 3> mean_coefficients{};
     double epsilon = 0.0;
     std::array<PlaneMetrics, 3> planes;
     PlaneMetrics rgb;
