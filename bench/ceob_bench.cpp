@@ -3,8 +3,9 @@
 // cluster (docs/codecs.md, "Training, measured"). Reads a RawSlf cache entry (slf-cook --cache
 // writes them), clusters each plane as a cook does, then per plane and cluster trains with a
 // trace (levels, sweeps, whether the memberships became binary, whether the singular-basis
-// start was kept, seconds), and finally encodes the whole object as slf-cook would, printing
-// its encode time, bytes and Eq. 5 PSNR. Absolute times drift on a shared machine: compare
+// start was kept, seconds). The whole object is encoded first, as slf-cook would (its encode
+// time, bytes and Eq. 5 PSNR, annealing included); the per-cluster training runs afterwards
+// without the annealing memo, and --then-error re-encodes through it. Absolute times drift on a shared machine: compare
 // runs of one build, or variants measured back to back.
 #include <algorithm>
 #include <chrono>
@@ -80,6 +81,12 @@ int main(int argc, char** argv) {
   const ObjectClusters ids = cluster_object(raw, params);
   fmt::print("clustering: {:.2f} s\n", seconds_since(cluster_start));
 
+  const EncodedObject encoded = encode_object(raw, params, ids);
+  fmt::print("\nencode (training + encoding, {} threads): {:.2f} s\n", threads == 0 ? std::string("all") : std::to_string(threads),
+             encoded.seconds);
+  fmt::print("bytes {} (raw fp16 {}, {:.1f}:1); Eq. 5 PSNR Y {:.2f} Cb {:.2f} Cr {:.2f} RGB {:.2f} dB\n",
+             encoded.total_bytes(), raw_bytes_fp16(raw), static_cast<double>(raw_bytes_fp16(raw)) / encoded.total_bytes(),
+             encoded.metrics[0].psnr_eq5, encoded.metrics[1].psnr_eq5, encoded.metrics[2].psnr_eq5, encoded.rgb.psnr_eq5);
   if (per_cluster) {
     fmt::print("\n{:<5} {:>7} {:>6} {:>6} {:>7} {:>9} {:>10} {:>6} {:>8}\n", "plane", "cluster", "HRDFs", "train",
                "levels", "sweeps", "binarity", "start", "seconds");
@@ -99,7 +106,8 @@ int main(int argc, char** argv) {
         const HrdfSet set{gathered, plane.m1, plane.m2};
         CeobTrace trace;
         const auto t0 = Clock::now();
-        train_ceob(set, params.planes[p].codec, derive_seed(params.options.seed, c), &trace);
+        // Afresh (no memo): the encode above annealed these clusters already.
+        train_ceob(set, params.planes[p].codec, derive_seed(params.options.seed, c), &trace, false, false);
         const double s = seconds_since(t0);
         total += s;
         sweeps += trace.sweeps;
@@ -110,12 +118,6 @@ int main(int argc, char** argv) {
     fmt::print("training, one thread: {:.2f} s, {} sweeps in all\n", total, sweeps);
   }
 
-  const EncodedObject encoded = encode_object(raw, params, ids);
-  fmt::print("\nencode (training + encoding, {} threads): {:.2f} s\n", threads == 0 ? std::string("all") : std::to_string(threads),
-             encoded.seconds);
-  fmt::print("bytes {} (raw fp16 {}, {:.1f}:1); Eq. 5 PSNR Y {:.2f} Cb {:.2f} Cr {:.2f} RGB {:.2f} dB\n",
-             encoded.total_bytes(), raw_bytes_fp16(raw), static_cast<double>(raw_bytes_fp16(raw)) / encoded.total_bytes(),
-             encoded.metrics[0].psnr_eq5, encoded.metrics[1].psnr_eq5, encoded.metrics[2].psnr_eq5, encoded.rgb.psnr_eq5);
   for (const double e : then_errors) {
     ObjectEncodeParams again = params;
     for (PlaneParams& pp : again.planes) pp.codec.epsilon = e;

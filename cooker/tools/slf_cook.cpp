@@ -179,7 +179,8 @@ int main(int argc, char** argv) {
     if (given("--error")) s.epsilon = epsilon;
     if (given("--train-fraction")) s.train_fraction = train_fraction;
     // A target flag replaces the config's scene-wide target of either kind; an object's own
-    // target (the config's "objects" table) still applies to it, as its own "error" would.
+    // target (the config's "objects" table) still applies to it, and an object's own "error"
+    // still opts it out (cook.h).
     if (given("--target-psnr")) s.target = QualityTarget{QualityTarget::Kind::psnr, target_psnr};
     if (given("--budget")) s.target = QualityTarget{QualityTarget::Kind::bytes, static_cast<double>(budget)};
     if (given("--angular")) {

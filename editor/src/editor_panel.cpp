@@ -366,19 +366,17 @@ std::string EditorPanel::stats_json() const {
       if (const LogEntry* e = session_.current(static_cast<Method>(s.source))) {
         json objects = json::array();
         for (const cook::CookObjectReport& o : e->encoding.report.objects)
-          for (const auto& enc : o.encodings)
-            objects.push_back({{"name", o.name}, {"hrdfs", o.hrdfs}, {"bytes", enc.total_bytes()}, {"raw_bytes", enc.raw_bytes},
-                               {"psnr_eq5_y", enc.planes[0].psnr_eq5}, {"psnr_eq5_rgb", enc.rgb.psnr_eq5}, {"psnr_rgb", enc.rgb.psnr},
-                               {"k_used", enc.k_used}, {"clusters", enc.clusters}, {"sparsity", enc.sparsity},
-                               {"error", enc.epsilon}});
-        for (std::size_t i = 0; i < objects.size(); ++i) {
-          // The target mode's outcome where one was asked (what slf-cook --report says).
-          const cook::CookObjectReport& o = e->encoding.report.objects[i];
-          if (o.encodings.empty() || !o.encodings[0].target) continue;
-          const auto& t = *o.encodings[0].target;
-          objects[i]["target"] = {{"kind", cook::target_key(t.asked.kind)}, {"value", t.asked.value}, {"met", t.met},
-                                  {"trials", t.trials.size()}};
-        }
+          for (const auto& enc : o.encodings) {
+            json object = {{"name", o.name}, {"hrdfs", o.hrdfs}, {"method", std::string(method_name(enc.method))},
+                           {"bytes", enc.total_bytes()}, {"raw_bytes", enc.raw_bytes}, {"psnr_eq5_y", enc.planes[0].psnr_eq5},
+                           {"psnr_eq5_rgb", enc.rgb.psnr_eq5}, {"psnr_rgb", enc.rgb.psnr}, {"k_used", enc.k_used},
+                           {"clusters", enc.clusters}, {"sparsity", enc.sparsity}, {"error", enc.epsilon}};
+            // The target mode's outcome where one was asked (what slf-cook --report says).
+            if (enc.target)
+              object["target"] = {{"kind", cook::target_key(enc.target->asked.kind)}, {"value", enc.target->asked.value},
+                                  {"met", enc.target->met}, {"trials", enc.target->trials.size()}};
+            objects.push_back(object);
+          }
         v["objects"] = objects;
       }
     }
@@ -529,24 +527,41 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
 
   // The target mode: a PSNR or a byte budget, for which the cooker searches epsilon (CEOB) or t
   // (the others; t above is then the cap). The same keys slf-cook reads (target_search.h).
+  // For one object: "as all objects" follows the scene's target; "off" opts the object out of
+  // it with its own epsilon (cook.h: an object's own error does).
   std::optional<cook::QualityTarget>& target = ov ? ov->target : draft.target;
-  int kind = !target ? 0 : target->kind == cook::QualityTarget::Kind::psnr ? 1 : 2;
-  if (ImGui::Combo("target", &kind, "off: epsilon and t as set\0PSNR (RGB Eq. 5, dB)\0budget (bytes)\0")) {
+  const int first = ov ? 2 : 1; // index of "PSNR"
+  int kind = target ? (target->kind == cook::QualityTarget::Kind::psnr ? first : first + 1)
+                    : (ov && ov->epsilon && draft.target ? 1 : 0);
+  const char* kinds = ov ? "as all objects\0off: this object's epsilon and t\0PSNR (RGB Eq. 5, dB)\0budget (bytes)\0"
+                         : "off: epsilon and t as set\0PSNR (RGB Eq. 5, dB)\0budget (bytes)\0";
+  if (ImGui::Combo("target", &kind, kinds)) {
     changed = true;
-    if (kind == 0) target.reset();
-    // A starting value near what the current encoding gives, so the search has work to do.
-    else if (kind == 1) target = cook::QualityTarget{cook::QualityTarget::Kind::psnr, 45.0};
-    else target = cook::QualityTarget{cook::QualityTarget::Kind::bytes, 100000.0};
+    target.reset();
+    if (ov && kind == 0) ov->epsilon.reset();
+    if (ov && kind == 1) ov->epsilon = draft.epsilon;
+    // A starting value near what the encodings give, so the search has work to do.
+    if (kind == first) target = cook::QualityTarget{cook::QualityTarget::Kind::psnr, 45.0};
+    if (kind == first + 1) target = cook::QualityTarget{cook::QualityTarget::Kind::bytes, 100000.0};
   }
   if (target) {
-    const bool psnr = target->kind == cook::QualityTarget::Kind::psnr;
-    double value = target->value;
-    if (ImGui::InputDouble(psnr ? "dB at least" : "bytes at most", &value, psnr ? 0.5 : 1000.0, psnr ? 2.0 : 10000.0,
-                           psnr ? "%.2f" : "%.0f")) {
-      changed = true;
-      target->value = value;
+    if (target->kind == cook::QualityTarget::Kind::psnr) {
+      double value = target->value;
+      if (ImGui::InputDouble("dB at least", &value, 0.5, 2.0, "%.2f")) {
+        changed = true;
+        target->value = value;
+      }
+    } else {
+      std::uint64_t bytes = static_cast<std::uint64_t>(target->value);
+      const std::uint64_t step = 1000, fast = 10000;
+      if (ImGui::InputScalar("bytes at most", ImGuiDataType_U64, &bytes, &step, &fast)) {
+        changed = true;
+        target->value = static_cast<double>(bytes);
+      }
     }
     ImGui::TextDisabled("searches epsilon (CEOB) or t (the others)");
+  } else if (ov && !ov->epsilon && draft.target) {
+    ImGui::TextDisabled("searched as all objects");
   }
   show_issue("target_psnr");
   show_issue("budget");
@@ -871,9 +886,9 @@ void EditorPanel::draw_stats() {
       }
       const std::string asked = t.asked.kind == cook::QualityTarget::Kind::psnr ? fmt::format(">= {:.2f} dB", t.asked.value)
                                                                                 : fmt::format("<= {:.0f} bytes", t.asked.value);
-      const std::string chosen = m == Method::ceob ? fmt::format("epsilon {:.3g}", enc.epsilon)
+      const std::string chosen = enc.method == Method::ceob ? fmt::format("epsilon {:.3g}", enc.epsilon)
                                                    : fmt::format("t {}/{}/{}", enc.sparsity[0], enc.sparsity[1], enc.sparsity[2]);
-      const std::string line = fmt::format("{} {} {}: {}, {:.2f} dB, {} bytes, {} trials{}", method_traits(m).display_name, o.name,
+      const std::string line = fmt::format("{} {} {}: {}, {:.2f} dB, {} bytes, {} trials{}", method_traits(enc.method).display_name, o.name,
                                            asked, chosen, enc.rgb.psnr_eq5, enc.total_bytes(), t.trials.size(),
                                            t.met ? "" : " - not met");
       message(line, !t.met);

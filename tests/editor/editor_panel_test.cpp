@@ -127,6 +127,23 @@ TEST_F(EditorPanelTest, OpensComparesAndRefusesWhatCannotBeApplied) {
   EXPECT_EQ(j["views"][0]["bytes"].get<std::size_t>(), e->bytes);
   EXPECT_EQ(j["settings"]["clusters"].get<int>(), 3);
 
+  // F flips view 1 once per press, however long it is held (ImGui repeats a held key after
+  // 0.275 s, every 0.05 s: 40 frames at 60 Hz would have flipped it back and forth).
+  const bool flipped_before = panel.view_settings().flipped;
+  ImGui::GetIO().KeysDown['F'] = true;
+  for (int f = 0; f < 40; ++f) {
+    frame(panel);
+    ASSERT_NE(panel.view_settings().flipped, flipped_before) << "frame " << f << " of holding F";
+  }
+  ImGui::GetIO().KeysDown['F'] = false;
+  frame(panel);
+  EXPECT_NE(panel.view_settings().flipped, flipped_before);
+  ImGui::GetIO().KeysDown['F'] = true; // a second press flips it back
+  frame(panel);
+  ImGui::GetIO().KeysDown['F'] = false;
+  frame(panel);
+  EXPECT_EQ(panel.view_settings().flipped, flipped_before);
+
   // The target mode: a PSNR for the Sphere that CPCA reaches below its current t; the search's
   // outcome is on screen and in the statistics, and the encoding meets it.
   // (Copies: the log entry `e` points to may move when the log grows.)
@@ -142,7 +159,7 @@ TEST_F(EditorPanelTest, OpensComparesAndRefusesWhatCannotBeApplied) {
   ASSERT_TRUE(sphere.encodings[0].target);
   EXPECT_TRUE(sphere.encodings[0].target->met);
   EXPECT_GE(sphere.encodings[0].rgb.psnr_eq5, reached - 3.0);
-  EXPECT_LE(sphere.encodings[0].sparsity[0], t_before);
+  EXPECT_LT(sphere.encodings[0].sparsity[0], t_before) << "3 dB to spare and the search kept every component";
   const nlohmann::json jt = nlohmann::json::parse(panel.stats_json());
   EXPECT_TRUE(jt["views"][0]["objects"][0]["target"]["met"].get<bool>());
   EXPECT_FALSE(jt["views"][0]["objects"][1].contains("target"));

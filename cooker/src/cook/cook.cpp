@@ -75,7 +75,10 @@ ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
   if (v.exemplars) o.exemplars = *v.exemplars;
   if (v.sparsity) o.sparsity = *v.sparsity;
   if (v.epsilon) o.epsilon = *v.epsilon;
+  // An object's own target replaces the scene's; its own error (without a target of its own)
+  // opts it out of the scene's: the object keeps that epsilon.
   if (v.target) o.target = v.target;
+  else if (v.epsilon) o.target.reset();
   if (v.train_fraction) o.train_fraction = *v.train_fraction;
   if (v.chroma_subsample) o.chroma_subsample = *v.chroma_subsample;
   o.method = v.method;
@@ -531,7 +534,9 @@ private:
       const auto same = std::find_if(begin, here, [&](const Job& k) { return k.object == j.object && k.params.method == method; });
       if (w.settings.method && same != here) {
         j.params = same->params;
-        report_.objects[j.object].encodings.push_back(report_.objects[j.object].encodings[same->method]);
+        CookObjectReport::Encoding shared = report_.objects[j.object].encodings[same->method];
+        shared.seconds = 0.0; // encoded once, for the first listed method
+        report_.objects[j.object].encodings.push_back(std::move(shared));
         asset_object_[j.method][j.object] = static_cast<std::uint32_t>(assets_[j.method].objects.size());
         assets_[j.method].objects.push_back(assets_[same->method].objects[asset_object_[same->method][j.object]]);
         step("encode", item, i + 1, jobs_.size());

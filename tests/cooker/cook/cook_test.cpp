@@ -338,6 +338,17 @@ TEST_F(CookTest, TargetModeMeetsItsTargetAndTheChosenSettingsReproduceTheAsset) 
   EXPECT_EQ(r2.encodes, 0u);
   EXPECT_EQ(bytes_of(dir_ / "target" / "scene.ceob.slf"), bytes_of(dir_ / "again" / "scene.ceob.slf"));
 
+  // An object's own error opts it out of the scene's target: it keeps that epsilon.
+  CookSettings own = base;
+  own.methods = {Method::ceob};
+  own.output_dir = dir_ / "own";
+  own.target = QualityTarget{QualityTarget::Kind::psnr, goal};
+  own.objects["Box"].epsilon = 0.0;
+  const CookReport ro = cook_scene(own);
+  EXPECT_TRUE(ro.objects[0].encodings[0].target);
+  EXPECT_FALSE(ro.objects[1].encodings[0].target);
+  EXPECT_EQ(ro.objects[1].encodings[0].epsilon, 0.0);
+
   // An unreachable target cooks the closest trial and warns.
   CookSettings far = base;
   far.methods = {Method::cpca};

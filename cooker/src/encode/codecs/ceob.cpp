@@ -762,21 +762,21 @@ private:
 } // namespace
 
 TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, CeobTrace* trace,
-                             bool record) {
+                             bool record, bool memo) {
   if (cluster.count() == 0) throw std::invalid_argument("CEOB: cannot train on an empty cluster");
   CeobTrace local;
   CeobTrace& out = trace ? *trace : local;
-  if (record) { // the free-energy record is the tests': anneal afresh
-    const AnnealedPairs pairs = anneal(cluster, p, seed, true);
+  if (record || !memo) { // the free-energy record is the tests': anneal afresh
+    const AnnealedPairs pairs = anneal(cluster, p, seed, record);
     out = pairs.trace;
     return finish_training(pairs, cluster, p, out);
   }
-  AnnealMemo& memo = AnnealMemo::instance();
+  AnnealMemo& cache = AnnealMemo::instance();
   const AnnealMemo::Key key = AnnealMemo::key_of(cluster, p, seed);
-  std::shared_ptr<const AnnealedPairs> pairs = memo.find(key);
+  std::shared_ptr<const AnnealedPairs> pairs = cache.find(key);
   if (!pairs) {
     pairs = std::make_shared<const AnnealedPairs>(anneal(cluster, p, seed, false));
-    memo.store(key, pairs);
+    cache.store(key, pairs);
   }
   out = pairs->trace;
   return finish_training(*pairs, cluster, p, out);

@@ -39,6 +39,50 @@ TEST(Ceob, TrainedExemplarsAreOrthogonal) {
   }
 }
 
+// The annealing memo (ceob.h): a hit gives exactly what annealing afresh gives, at every epsilon,
+// and every input annealing reads is in its key: after the memo holds the base cluster's pairs,
+// changing any one of them (t, k, the training fraction, the membership tolerance, the seed, one
+// value of the data) must give the fresh result for the changed input, not the stored one.
+TEST(Ceob, AnnealingMemoGivesWhatAnnealingAfreshGives) {
+  HrdfPlane p = lobe_plane(40, kM1, kM2, 11);
+  const CodecParams base = small_params();
+  const std::uint64_t seed = 5;
+  const auto same = [&](const HrdfPlane& data, const CodecParams& params, std::uint64_t s, const char* what) {
+    const TrainedDictionary fresh = train_ceob(as_set(data), params, s, nullptr, false, /*memo=*/false);
+    const TrainedDictionary first = train_ceob(as_set(data), params, s);  // stores, or hits
+    const TrainedDictionary second = train_ceob(as_set(data), params, s); // hits
+    EXPECT_EQ(first.values, fresh.values) << what;
+    EXPECT_EQ(second.values, fresh.values) << what;
+    EXPECT_EQ(second.useful, fresh.useful) << what;
+  };
+  same(p, base, seed, "the base cluster");
+  for (const double epsilon : {1e-4, 1e-3, 1e-2}) { // epsilon-only changes hit, finished afresh
+    CodecParams e = base;
+    e.epsilon = epsilon;
+    same(p, e, seed, "another epsilon");
+  }
+  CodecParams t = base;
+  t.t = 5;
+  same(p, t, seed, "t");
+  CodecParams k = base;
+  k.k = 3;
+  same(p, k, seed, "k");
+  CodecParams f = base;
+  f.train_fraction = 0.8;
+  same(p, f, seed, "train_fraction");
+  CodecParams m = base;
+  m.membership_tolerance = 0.05;
+  same(p, m, seed, "membership_tolerance");
+  same(p, base, seed + 1, "seed");
+  HrdfPlane q = p;
+  q.values[17] *= 1.5f;
+  same(q, base, seed, "one value of the data");
+  // The recorded trace anneals afresh and agrees too.
+  CeobTrace trace;
+  EXPECT_EQ(train_ceob(as_set(p), base, seed, &trace, true).values, train_ceob(as_set(p), base, seed).values);
+  EXPECT_FALSE(trace.free_energy.empty());
+}
+
 TEST(Ceob, FreeEnergyNeverIncreasesWithinATemperature) {
   const HrdfPlane p = lobe_plane(24, kM1, kM2, 2);
   CeobTrace trace;

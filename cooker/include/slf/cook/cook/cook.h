@@ -54,7 +54,8 @@ struct ObjectOverrides {
   // encoded with it, once (an emitter in CPCA, the glossy objects in CEOB).
   std::optional<Method> method;
   // The target mode (target_search.h): this object's own target, which replaces the scene's
-  // (of either kind). Then epsilon (CEOB) or t (the others) is searched, t being the cap.
+  // (of either kind). Then epsilon (CEOB) or t (the others) is searched, t being the cap. An
+  // object with its own epsilon and no target of its own is not searched: it keeps that epsilon.
   std::optional<QualityTarget> target;
 };
 

@@ -3,8 +3,9 @@
 // a fixed epsilon or t, the user gives an object a quality or a size, and the cook searches the
 // one knob that trades them:
 //   CEOB        epsilon, the error threshold of its greedy nullification (the paper's variable
-//               number of coefficients per HRDF; t stays the cap): the largest epsilon that
-//               meets the target, so the fewest coefficients;
+//               number of coefficients per HRDF; t stays the cap): for a PSNR the largest
+//               epsilon that meets it (the fewest coefficients), for a budget the smallest that
+//               fits (the best quality);
 //   CPCA, SH,   t, the coefficients per HRDF (Y's t; Cb and Cr keep their ratio to it), at
 //   K-SVD       most the t given: for a PSNR the smallest t that meets it, for a budget the
 //               largest t that fits.
@@ -53,8 +54,9 @@ struct TargetSearch {
 // Whether a trial meets the target.
 bool meets(const QualityTarget& target, const TargetTrial& trial);
 
-// Runs `encode` at each epsilon the search needs (each value once) and returns the largest
-// epsilon in [0, 1] whose encoding meets `target`, to within a factor of kEpsilonResolution.
+// Runs `encode` at each epsilon the search needs (each value once) and returns, to within a
+// factor of kEpsilonResolution, the largest epsilon in [0, 1] whose encoding meets a PSNR
+// target, or the smallest whose encoding fits a budget.
 // `encode` may throw (Cancelled, errors): the search does not catch.
 inline constexpr double kEpsilonResolution = 1.05;
 inline constexpr std::size_t kMaxEpsilonTrials = 16;

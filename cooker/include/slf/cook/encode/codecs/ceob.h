@@ -53,9 +53,12 @@ struct CeobTrace {
 
 // Trains one cluster's exemplars: the dictionary in the EncodedPlane CEOB layout (k pairs,
 // each sqrt(m1) U then sqrt(m2) V, row-major), ordered by use (Codec::train). `record` fills
-// trace->free_energy (slower). Deterministic in seed.
+// trace->free_energy (slower). Deterministic in seed. The annealed pairs of recent clusters are
+// kept in memory and reused where only epsilon differs (ceob.cpp, AnnealMemo); `memo` = false
+// anneals afresh and keeps nothing (benchmarks; the tests that compare the two). A hit returns
+// exactly what annealing afresh would.
 TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
-                             CeobTrace* trace = nullptr, bool record = false);
+                             CeobTrace* trace = nullptr, bool record = false, bool memo = true);
 
 // Number of HRDFs of a cluster of nc that CEOB trains on: ceil(train_fraction * nc), but at
 // least min(nc, k) so that every exemplar can attract data.
