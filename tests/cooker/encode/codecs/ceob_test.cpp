@@ -56,23 +56,17 @@ TEST(Ceob, AnnealingMemoGivesWhatAnnealingAfreshGives) {
     EXPECT_EQ(second.useful, fresh.useful) << what;
   };
   same(p, base, seed, "the base cluster");
-  for (const double epsilon : {1e-4, 1e-3, 1e-2}) { // epsilon-only changes hit, finished afresh
-    CodecParams e = base;
-    e.epsilon = epsilon;
-    same(p, e, seed, "another epsilon");
-  }
-  CodecParams t = base;
-  t.t = 5;
-  same(p, t, seed, "t");
-  CodecParams k = base;
-  k.k = 3;
-  same(p, k, seed, "k");
-  CodecParams f = base;
-  f.train_fraction = 0.8;
-  same(p, f, seed, "train_fraction");
-  CodecParams m = base;
-  m.membership_tolerance = 0.05;
-  same(p, m, seed, "membership_tolerance");
+  const auto changed = [&](auto edit, const char* what) {
+    CodecParams c = base;
+    edit(c);
+    same(p, c, seed, what);
+  };
+  for (const double epsilon : {1e-4, 1e-3, 1e-2}) // epsilon-only changes hit, finished afresh
+    changed([&](CodecParams& c) { c.epsilon = epsilon; }, "another epsilon");
+  changed([](CodecParams& c) { c.t = 5; }, "t");
+  changed([](CodecParams& c) { c.k = 3; }, "k");
+  changed([](CodecParams& c) { c.train_fraction = 0.8; }, "train_fraction");
+  changed([](CodecParams& c) { c.membership_tolerance = 0.05; }, "membership_tolerance");
   same(p, base, seed + 1, "seed");
   HrdfPlane q = p;
   q.values[17] *= 1.5f;
