@@ -464,6 +464,14 @@ void set_value(cook::ObjectOverrides* ov, std::optional<T> cook::ObjectOverrides
   if (ov) ov->*field = value;
   else scene = value;
 }
+// An InputDouble for such a setting; true when it changed.
+bool input_value(const char* label, cook::ObjectOverrides* ov, std::optional<double> cook::ObjectOverrides::*field, double& scene,
+                 double step, double fast, const char* format) {
+  double v = shown_value(ov, field, scene);
+  if (!ImGui::InputDouble(label, &v, step, fast, format)) return false;
+  set_value(ov, field, scene, v);
+  return true;
+}
 
 } // namespace
 
@@ -511,18 +519,14 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
     changed = true;
     const std::array<std::uint32_t, 3> v{static_cast<std::uint32_t>(std::max(t[0], 0)), static_cast<std::uint32_t>(std::max(t[1], 0)),
                                          static_cast<std::uint32_t>(std::max(t[2], 0))};
-    if (ov) ov->sparsity = v;
+    if (ov) ov->sparsity = v; // the scene's is optional too: set_value does not fit
     else draft.sparsity = v;
   }
   show_issue("sparsity");
 
-  double eps = shown_value(ov, &cook::ObjectOverrides::epsilon, draft.epsilon);
   // epsilon is relative to the scene's brightest light (docs/codecs.md), so useful values can be
   // 1e-5 or less where small lights are bright: typed (1e-4 reads), shown to 4 digits.
-  if (ImGui::InputDouble("epsilon (CEOB error)", &eps, 0.0, 0.0, "%.4g")) {
-    changed = true;
-    set_value(ov, &cook::ObjectOverrides::epsilon, draft.epsilon, eps);
-  }
+  changed |= input_value("epsilon (CEOB error)", ov, &cook::ObjectOverrides::epsilon, draft.epsilon, 0.0, 0.0, "%.4g");
   show_issue("error");
 
   // The target mode: a PSNR or a byte budget, for which the cooker searches epsilon (CEOB) or t
@@ -566,11 +570,8 @@ bool EditorPanel::edit_draft(cook::CookSettings& draft) {
   show_issue("target_psnr");
   show_issue("budget");
 
-  double fraction = shown_value(ov, &cook::ObjectOverrides::train_fraction, draft.train_fraction);
-  if (ImGui::InputDouble("training fraction (CEOB)", &fraction, 0.05, 0.1, "%.2f")) {
-    changed = true;
-    set_value(ov, &cook::ObjectOverrides::train_fraction, draft.train_fraction, fraction);
-  }
+  changed |= input_value("training fraction (CEOB)", ov, &cook::ObjectOverrides::train_fraction, draft.train_fraction, 0.05,
+                         0.1, "%.2f");
   show_issue("train_fraction");
   bool chroma = shown_value(ov, &cook::ObjectOverrides::chroma_subsample, draft.chroma_subsample);
   if (ImGui::Checkbox("chroma at half angular resolution", &chroma)) {

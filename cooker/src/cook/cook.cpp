@@ -346,12 +346,14 @@ private:
         if (m == 0 && j.params.clusters != w.settings.clusters)
           report_.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
                                                  w.samples.name, w.raw.n, w.settings.clusters, j.params.clusters));
-        // A target's trials are looked up one by one as the search reaches them (encode()).
-        if (cached_ && !j.target) {
+        // A target's trials are looked up one by one as the search reaches them, and an object
+        // with its own method is served by its first job (encode()).
+        const bool served = j.target || (w.settings.method && m > 0);
+        if (cached_ && !served) {
           j.key = detail::encoding_cache_key(w.raw_key, j.params);
-          j.cached = detail::load_encoding(s_.cache_dir, j.key, w.samples.name);
+          j.cached = load_cached(w, j.key);
         }
-        if (!j.cached && codec_for(method).uses_clusters()) needs_clusters_[o] = true;
+        if (!j.cached && !(w.settings.method && m > 0) && codec_for(method).uses_clusters()) needs_clusters_[o] = true;
         jobs_.push_back(std::move(j));
       }
     }
@@ -546,9 +548,6 @@ private:
         object = encode_to_target(j, w, item, i, enc);
       } else if (j.cached) {
         object = std::move(*j.cached);
-        // Placement and bake records are not part of the cache key: set them afresh.
-        object.placement = placement_of(w.samples);
-        object.bake = bake_info_of(w);
         enc.cache_hit = true;
       } else {
         object = encode_fresh(w, j.params, j.key, item, i, enc.seconds);
