@@ -332,9 +332,12 @@ int window(const Options& o) {
     if (session) session->save_state();
     if (panel && !o.window_stats.empty()) {
       // What the window's input did, for tests and bug reports: the statistics --stats writes,
-      // with the camera and the view settings, as the window closes.
-      const std::string text = panel->stats_json() + "\n";
+      // with the camera and the view settings, as the window closes, and the scene's path (the one
+      // given, or dropped or typed on the open screen).
       try {
+        nlohmann::json doc = nlohmann::json::parse(panel->stats_json());
+        doc["scene"] = setup->session.scene.string();
+        const std::string text = doc.dump(2) + "\n";
         cook::write_file_atomically(o.window_stats, std::as_bytes(std::span(text.data(), text.size())));
       } catch (const std::exception& e) {
         status = tools::fail(kTool, ExitCode::io, e.what());

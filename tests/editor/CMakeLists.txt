@@ -17,6 +17,13 @@ add_test(NAME slf_editor_cli COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/slf_editor_cli_test.cmake)
 set_tests_properties(slf_editor_cli PROPERTIES LABELS "cli;gl" TIMEOUT 600)
 
+# xdnd_drop: drops a file on a window through the X11 XDND protocol, as a file manager would
+# (xdotool has no drag and drop); the window test drops a scene on slf-editor with it.
+find_package(X11 REQUIRED)
+add_executable(xdnd_drop xdnd_drop.cpp)
+target_link_libraries(xdnd_drop PRIVATE X11::X11)
+slf_target_defaults(xdnd_drop)
+
 add_test(NAME slf_editor_window COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slf_editor_window_test.sh $<TARGET_FILE:slf-editor>
-  ${PROJECT_SOURCE_DIR}/content/fig4_sphere/fig4_alpha_0_05.gltf ${CMAKE_CURRENT_BINARY_DIR}/slf_editor_window)
+  ${PROJECT_SOURCE_DIR}/content/fig4_sphere/fig4_alpha_0_05.gltf ${CMAKE_CURRENT_BINARY_DIR}/slf_editor_window $<TARGET_FILE:xdnd_drop>)
 set_tests_properties(slf_editor_window PROPERTIES LABELS "cli;gl" TIMEOUT 300)

@@ -3,9 +3,11 @@
 # slf-editor in a window (GLFW, ImGui's GLFW and OpenGL3 backends) under Xvfb: it opens the
 # scene, draws frames while the first encode runs in the background, closes by itself
 # (--quit-after) with exit 0, and saves its state; then SIGTERM closes a second run the normal
-# way; xdotool's drag, wheel and key reach the panel through the backends. usage: slf_editor_window_test.sh <slf-editor> <scene.gltf> <work dir>
+# way; started with no scene, it opens one dropped on its window through XDND (xdnd_drop);
+# xdotool's drag, wheel and key reach the panel through the backends.
+# usage: slf_editor_window_test.sh <slf-editor> <scene.gltf> <work dir> <xdnd_drop>
 set -euo pipefail
-editor=$1 scene=$2 work=$3
+editor=$1 scene=$2 work=$3 xdnd_drop=$4
 fail() { echo "slf_editor_window_test: FAILED: $*" >&2; exit 1; }
 command -v xvfb-run >/dev/null || fail "xvfb-run is missing (scripts/install-deps installs xvfb)"
 rm -rf "$work"
@@ -27,6 +29,39 @@ xvfb-run -a -s "-screen 0 1920x1080x24" timeout -s TERM 6 "$editor" "$scene" --w
   --reference-spp 4 >"$work/term.txt" 2>&1 || rc=$?
 grep -q "closed after" "$work/term.txt" || fail "SIGTERM did not close the window the normal way: $(cat "$work/term.txt")"
 [ -f "$work/w/editor-state.json" ] || fail "SIGTERM: the state was not saved"
+# A drop: started with no scene, the editor shows its open screen; xdnd_drop drops the scene on
+# the window through XDND as a file manager would (GLFW's drop callback), and the editor opens
+# it and starts its first encode. --quit-after counts from the window's start, the open screen
+# included, so it only ends a run whose drop or encode never came; once the encode's folder is
+# there, SIGTERM closes the window (a second or two, not the whole --quit-after). A panel (an
+# open scene) writes --window-stats, naming its scene.
+cat >"$work/drop.sh" <<'DROP'
+#!/usr/bin/env bash
+# usage: drop.sh <editor> <xdnd_drop> <scene> <config> <run dir>
+set -euo pipefail
+editor=$1 drop=$2 scene=$3 config=$4 dir=$5
+cd "$dir"
+"$editor" --config "$config" --work w --size 64x48 --reference-spp 4 --quit-after 30 \
+  --window-stats stats.json >run.txt 2>&1 &
+pid=$!
+rc=0
+"$drop" slf-editor "$scene" >drop.txt 2>&1 || rc=$?
+if [ "$rc" -eq 0 ]; then
+  for _ in $(seq 100); do ls -d w/000001-* >/dev/null 2>&1 && break; sleep 0.2; done
+fi
+kill -TERM "$pid" 2>/dev/null || true
+wait "$pid" || exit $?
+exit "$rc"
+DROP
+chmod +x "$work/drop.sh"
+mkdir -p "$work/drop"
+rc=0
+xvfb-run -a -s "-screen 0 1920x1080x24" "$work/drop.sh" "$editor" "$xdnd_drop" "$scene" "$work/cook.json" "$work/drop" || rc=$?
+[ "$rc" -eq 0 ] || fail "drop run: exit $rc: $(cat "$work/drop/drop.txt" "$work/drop/run.txt" 2>/dev/null)"
+[ -f "$work/drop/stats.json" ] || fail "drop run: no scene was opened (no --window-stats): $(cat "$work/drop/drop.txt" "$work/drop/run.txt")"
+grep -qF "\"scene\": \"$(realpath -s "$scene")\"" "$work/drop/stats.json" \
+  || fail "drop run: not the dropped scene: $(grep '"scene"' "$work/drop/stats.json")"
+ls -d "$work"/drop/w/000001-* >/dev/null 2>&1 || fail "drop run: the dropped scene was not encoded: $(cat "$work/drop/run.txt")"
 # The window's input through GLFW and ImGui's GLFW backend, driven by xdotool: a drag on the
 # first view orbits the camera (and does not move the window), the wheel zooms, F flips view 1.
 # The same run without input is the baseline; --window-stats writes the camera and the view
@@ -75,4 +110,4 @@ echo "slf_editor_window_test: yaw $yaw0 -> $yaw1, distance $d0 -> $d1, flipped $
 awk -v a="$yaw0" -v b="$yaw1" 'BEGIN { d = b - a + 0.55; exit !(d < 0.05 && d > -0.05) }' || fail "the drag did not orbit the camera"
 awk -v a="$d0" -v b="$d1" 'BEGIN { r = b / a - 0.9; exit !(r < 0.001 && r > -0.001) }' || fail "the wheel did not zoom"
 [ "$f0" = false ] && [ "$f1" = true ] || fail "F did not flip view 1"
-echo "slf_editor_window_test: passed: $(grep -o 'closed after [0-9]* frames' "$work/out.txt"); drag, wheel and F reached the panel"
+echo "slf_editor_window_test: passed: $(grep -o 'closed after [0-9]* frames' "$work/out.txt"); a dropped scene opened; drag, wheel and F reached the panel"
