@@ -15,13 +15,22 @@
 #include "slf/cook/common/random.h"
 
 namespace slf::cook {
-namespace {
 
 double l1_distance(std::span<const float> a, std::span<const float> b) {
-  double d = 0.0;
-  for (std::size_t j = 0; j < a.size(); ++j) d += std::abs(static_cast<double>(a[j]) - b[j]);
+  // Eight running sums, not one: a single sum is a chain of dependent additions (four cycles
+  // each), which made clustering most of a CPCA re-cook after a change of tau. The
+  // order is fixed, so the distance, and every clustering, is the same on every machine.
+  constexpr std::size_t kLanes = 8;
+  double lane[kLanes] = {};
+  const std::size_t whole = a.size() - a.size() % kLanes;
+  for (std::size_t j = 0; j < whole; j += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) lane[l] += std::abs(static_cast<double>(a[j + l]) - b[j + l]);
+  double d = ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
+  for (std::size_t j = whole; j < a.size(); ++j) d += std::abs(static_cast<double>(a[j]) - b[j]);
   return d;
 }
+
+namespace {
 
 int arena_threads(int threads) {
   return threads > 0 ? threads : tbb::task_arena::automatic;
@@ -98,72 +107,131 @@ Clustering kmeans_l1(const HrdfSet& data, const KMeansParams& params) {
 
   const auto centroid = [&](std::size_t c) { return std::span<const float>(out.centroids.data() + c * m, m); };
   out.cluster_of.assign(n, 0);
-  std::vector<double> distance(n, 0.0);
   tbb::task_arena arena(arena_threads(params.threads));
+
+  // Hamerly's bounds (Hamerly 2010), valid because L1 is a metric: upper[i] >= the distance to
+  // the assigned centroid, lower[i] <= the distance to every other one. Where upper < lower no
+  // other centroid can be as close, so the full scan would give the same assignment and is
+  // skipped; after an update the bounds widen by how far the centroids moved. The assignments
+  // (and so the clusters) are exactly those of the plain algorithm: a bound only skips a scan
+  // whose result is already certain. kMargin absorbs the rounding of the summed distances
+  // (about 512 terms x 1e-16 relative), far inside it.
+  constexpr double kMargin = 1e-9;
+  const auto certain = [&](double upper, double lower) { return upper * (1.0 + kMargin) < lower * (1.0 - kMargin); };
+  std::vector<double> upper(n, std::numeric_limits<double>::infinity()), lower(n, 0.0);
+  std::vector<double> shift(tau, 0.0);   // how far each centroid moved in the last update
+  std::vector<char> moved(tau, 1);       // whether its members changed since its last median
+  std::vector<std::uint32_t> assignment(n, 0);
 
   for (int iteration = 0; iteration < params.max_iterations; ++iteration) {
     // Assignment: each HRDF independently to its nearest centroid (ties to the lower id),
     // so the result does not depend on how the range is split between threads.
-    bool changed = false;
-    std::vector<std::uint32_t> assignment(n);
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          double best = std::numeric_limits<double>::infinity();
+          if (iteration > 0) {
+            if (certain(upper[i], lower[i])) continue;
+            upper[i] = l1_distance(data.hrdf(i), centroid(assignment[i])); // tighten, then test again
+            if (certain(upper[i], lower[i])) continue;
+          }
+          double best = std::numeric_limits<double>::infinity(), second = best;
           std::uint32_t best_c = 0;
           for (std::size_t c = 0; c < tau; ++c) {
             const double d = l1_distance(data.hrdf(i), centroid(c));
             if (d < best) {
+              second = best;
               best = d;
               best_c = static_cast<std::uint32_t>(c);
+            } else if (d < second) {
+              second = d;
             }
           }
           assignment[i] = best_c;
-          distance[i] = best;
+          upper[i] = best;
+          lower[i] = second;
         }
       });
     });
-    for (std::size_t i = 0; i < n; ++i) changed |= assignment[i] != out.cluster_of[i];
-    out.cluster_of = std::move(assignment);
+    bool changed = false;
+    std::fill(moved.begin(), moved.end(), 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (assignment[i] != out.cluster_of[i] || iteration == 0) {
+        changed = true;
+        moved[assignment[i]] = 1;
+        moved[out.cluster_of[i]] = 1;
+      }
+    out.cluster_of = assignment;
     out.iterations = iteration + 1;
 
     // Empty clusters: move the HRDF farthest from its centroid (taken from a cluster with
-    // more than one member) into it, so tau clusters always come out.
+    // more than one member) into it, so tau clusters always come out. Rare: the distances are
+    // measured exactly here rather than read off the bounds.
     std::vector<std::size_t> members(tau, 0);
     for (std::uint32_t c : out.cluster_of) ++members[c];
-    for (std::size_t c = 0; c < tau; ++c) {
-      if (members[c] != 0) continue;
-      std::size_t far = n;
-      for (std::size_t i = 0; i < n; ++i)
-        if (members[out.cluster_of[i]] > 1 && (far == n || distance[i] > distance[far])) far = i;
-      --members[out.cluster_of[far]];
-      out.cluster_of[far] = static_cast<std::uint32_t>(c);
-      distance[far] = 0.0;
-      ++members[c];
-      changed = true;
+    if (std::find(members.begin(), members.end(), std::size_t{0}) != members.end()) {
+      for (std::size_t i = 0; i < n; ++i) upper[i] = l1_distance(data.hrdf(i), centroid(out.cluster_of[i]));
+      for (std::size_t c = 0; c < tau; ++c) {
+        if (members[c] != 0) continue;
+        std::size_t far = n;
+        for (std::size_t i = 0; i < n; ++i)
+          if (members[out.cluster_of[i]] > 1 && (far == n || upper[i] > upper[far])) far = i;
+        --members[out.cluster_of[far]];
+        moved[out.cluster_of[far]] = 1;
+        out.cluster_of[far] = static_cast<std::uint32_t>(c);
+        upper[far] = 0.0;
+        lower[far] = 0.0; // its bounds say nothing now: rescan it next time
+        ++members[c];
+        moved[c] = 1;
+        changed = true;
+      }
+      assignment = out.cluster_of;
     }
     if (!changed && iteration > 0) break;
 
-    // Update: the element-wise median minimises the summed L1 distance (k-medians).
+    // Update: the element-wise median minimises the summed L1 distance (k-medians). A cluster
+    // whose members did not change keeps its median.
     std::vector<std::vector<std::size_t>> index(tau);
     for (std::size_t i = 0; i < n; ++i) index[out.cluster_of[i]].push_back(i);
     arena.execute([&] {
       tbb::parallel_for(std::size_t{0}, tau, [&](std::size_t c) {
-        std::vector<float> column(index[c].size());
+        shift[c] = 0.0;
+        if (!moved[c]) return;
+        // The members' values direction by direction, gathered in one pass over each member
+        // (reading one value per member per direction missed the cache on every read).
+        const std::size_t nc = index[c].size();
+        std::vector<float> columns(nc * m), old(centroid(c).begin(), centroid(c).end());
+        for (std::size_t k = 0; k < nc; ++k) {
+          const std::span<const float> h = data.hrdf(index[c][k]);
+          for (std::size_t j = 0; j < m; ++j) columns[j * nc + k] = h[j];
+        }
         float* dst = out.centroids.data() + c * m;
         for (std::size_t j = 0; j < m; ++j) {
-          for (std::size_t k = 0; k < index[c].size(); ++k) column[k] = data.hrdf(index[c][k])[j];
-          const std::size_t mid = column.size() / 2;
-          std::nth_element(column.begin(), column.begin() + static_cast<std::ptrdiff_t>(mid), column.end());
-          float median = column[mid];
-          if (column.size() % 2 == 0) { // mean of the two middle values: order-independent
-            const float lower = *std::max_element(column.begin(), column.begin() + static_cast<std::ptrdiff_t>(mid));
-            median = 0.5f * (median + lower);
+          const auto column = columns.begin() + static_cast<std::ptrdiff_t>(j * nc);
+          const std::size_t mid = nc / 2;
+          std::nth_element(column, column + static_cast<std::ptrdiff_t>(mid), column + static_cast<std::ptrdiff_t>(nc));
+          float median = column[static_cast<std::ptrdiff_t>(mid)];
+          if (nc % 2 == 0) { // mean of the two middle values: order-independent
+            const float lower_middle = *std::max_element(column, column + static_cast<std::ptrdiff_t>(mid));
+            median = 0.5f * (median + lower_middle);
           }
           dst[j] = median;
         }
+        shift[c] = l1_distance(old, centroid(c));
       });
     });
+    // Widen the bounds by the moves: the assigned centroid by its own shift, every other by at
+    // most the largest shift among the others.
+    std::size_t first = 0;
+    for (std::size_t c = 1; c < tau; ++c)
+      if (shift[c] > shift[first]) first = c;
+    double second_shift = 0.0;
+    for (std::size_t c = 0; c < tau; ++c)
+      if (c != first) second_shift = std::max(second_shift, shift[c]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t a = out.cluster_of[i];
+      upper[i] += shift[a];
+      lower[i] -= a == first ? second_shift : shift[first];
+    }
   }
 
   out.cost = 0.0;

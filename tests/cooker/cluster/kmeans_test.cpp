@@ -2,6 +2,8 @@
 #include "slf/cook/cluster/kmeans.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -21,6 +23,92 @@ HrdfPlane separated(std::size_t per_group, int groups, std::uint64_t seed) {
   for (std::size_t i = 0; i < p.n; ++i)
     for (float& v : p.hrdf(i)) v = static_cast<float>(10.0 * static_cast<double>(i % groups) + 0.1 * rng.normal());
   return p;
+}
+
+// The plain algorithm kmeans_l1 implements (every distance measured in every iteration, every
+// median recomputed): the oracle for its bounds, which may only skip work whose outcome is certain.
+Clustering plain_kmedians(const HrdfSet& data, std::size_t tau, std::uint64_t seed, int max_iterations) {
+  const std::size_t n = data.count(), m = data.hrdf_size();
+  const auto l1 = [&](std::size_t i, const float* c) { return l1_distance(data.hrdf(i), {c, m}); };
+  Clustering out;
+  out.centroids.resize(tau * m);
+  const std::vector<std::size_t> seeds = kmeanspp_seed(data, tau, seed);
+  for (std::size_t c = 0; c < tau; ++c) std::copy_n(data.hrdf(seeds[c]).begin(), m, out.centroids.begin() + c * m);
+  out.cluster_of.assign(n, 0);
+  std::vector<double> distance(n);
+  for (int iteration = 0; iteration < max_iterations; ++iteration) {
+    bool changed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      std::uint32_t best_c = 0;
+      for (std::size_t c = 0; c < tau; ++c) {
+        const double d = l1(i, out.centroids.data() + c * m);
+        if (d < best) {
+          best = d;
+          best_c = static_cast<std::uint32_t>(c);
+        }
+      }
+      changed |= best_c != out.cluster_of[i];
+      out.cluster_of[i] = best_c;
+      distance[i] = best;
+    }
+    out.iterations = iteration + 1;
+    std::vector<std::size_t> members(tau, 0);
+    for (std::uint32_t c : out.cluster_of) ++members[c];
+    for (std::size_t c = 0; c < tau; ++c) {
+      if (members[c] != 0) continue;
+      std::size_t far = n;
+      for (std::size_t i = 0; i < n; ++i)
+        if (members[out.cluster_of[i]] > 1 && (far == n || distance[i] > distance[far])) far = i;
+      --members[out.cluster_of[far]];
+      out.cluster_of[far] = static_cast<std::uint32_t>(c);
+      distance[far] = 0.0;
+      ++members[c];
+      changed = true;
+    }
+    if (!changed && iteration > 0) break;
+    for (std::size_t c = 0; c < tau; ++c) {
+      std::vector<float> column;
+      for (std::size_t j = 0; j < m; ++j) {
+        column.clear();
+        for (std::size_t i = 0; i < n; ++i)
+          if (out.cluster_of[i] == c) column.push_back(data.hrdf(i)[j]);
+        std::sort(column.begin(), column.end());
+        const std::size_t mid = column.size() / 2;
+        out.centroids[c * m + j] = column.size() % 2 ? column[mid] : 0.5f * (column[mid] + column[mid - 1]);
+      }
+    }
+  }
+  return out;
+}
+
+TEST(KMeans, BoundsGiveExactlyThePlainAlgorithmsClusters) {
+  // Overlapping lobes (many HRDFs near two centroids: the bounds rarely settle a point early)
+  // and separated groups with duplicates (empty clusters get repaired), several tau and seeds.
+  struct Case {
+    HrdfPlane plane;
+    std::size_t tau;
+    std::uint64_t seed;
+  };
+  std::vector<Case> cases;
+  for (std::uint64_t s = 1; s <= 3; ++s) {
+    cases.push_back({lobe_plane(300, 8, 8, s), 2 + 3 * s, s});
+    cases.push_back({separated(40, 3, s), 5, s + 10});
+  }
+  HrdfPlane duplicates(30, 2, 2);
+  for (std::size_t i = 0; i < 30; ++i)
+    for (float& v : duplicates.hrdf(i)) v = i < 26 ? 1.0f : static_cast<float>(i);
+  cases.push_back({std::move(duplicates), 6, 4});
+  int iterations = 0;
+  for (const Case& c : cases) {
+    const Clustering fast = kmeans_l1(as_set(c.plane), {.clusters = c.tau, .seed = c.seed});
+    const Clustering plain = plain_kmedians(as_set(c.plane), c.tau, c.seed, 50);
+    EXPECT_EQ(fast.cluster_of, plain.cluster_of) << "tau " << c.tau << ", seed " << c.seed;
+    EXPECT_EQ(fast.centroids, plain.centroids) << "tau " << c.tau << ", seed " << c.seed;
+    EXPECT_EQ(fast.iterations, plain.iterations) << "tau " << c.tau << ", seed " << c.seed;
+    iterations += plain.iterations;
+  }
+  EXPECT_GT(iterations, 3 * static_cast<int>(cases.size())) << "the cases must run several iterations to test the bounds";
 }
 
 TEST(KMeans, RecoversSeparatedGroups) {

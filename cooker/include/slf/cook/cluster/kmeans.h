@@ -27,6 +27,10 @@ struct Clustering {
   int iterations = 0;
 };
 
+// ||a - b||_1 of two HRDFs (equal sizes), summed in double in a fixed order: the distance
+// clustering and K-Means++ seeding use.
+double l1_distance(std::span<const float> a, std::span<const float> b);
+
 // K-Means++ seeding: `count` distinct indices into `data`, the first uniformly at random,
 // each next with probability proportional to its L1 distance to the nearest chosen one (the
 // paper's Section 2, also used to pick CEOB's training subsets). Deterministic in `seed`.
