@@ -306,7 +306,8 @@ std::vector<ViewStats> EditorPanel::stats() const {
       s.current = reference_ && reference_->done();
     } else if (const LogEntry* e = session_.current(static_cast<Method>(v.source))) {
       s.ready = v.drawn_id == e->id;
-      s.current = e->fingerprint == current;
+      s.preview = e->preview;
+      s.current = e->fingerprint == current && !e->preview;
       s.log_id = e->id;
       s.bytes = e->bytes;
       s.raw_bytes = e->raw_bytes;
@@ -352,7 +353,7 @@ std::string EditorPanel::stats_json() const {
   auto number = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   for (const ViewStats& s : stats()) {
     json v = {{"source", s.source == kReferenceView ? "reference" : std::string(method_traits(static_cast<Method>(s.source)).name)},
-              {"name", s.name}, {"ready", s.ready}, {"current", s.current}, {"gpu_ms", s.gpu_ms}, {"reference_spp", s.reference_spp},
+              {"name", s.name}, {"ready", s.ready}, {"current", s.current}, {"preview", s.preview}, {"gpu_ms", s.gpu_ms}, {"reference_spp", s.reference_spp},
               {"image_psnr", number(s.image_psnr)}};
     if (s.source != kReferenceView) {
       v["log_id"] = s.log_id;
@@ -622,9 +623,10 @@ void EditorPanel::draw_controls() {
   const WorkerProgress p = session_.progress();
   if (p.busy) {
     const float f = p.total ? static_cast<float>(p.done) / static_cast<float>(p.total) : 0.0f;
+    const std::string what = fmt::format("{}{}", method_traits(p.method).display_name, p.preview ? " preview" : "");
     const std::string overlay = p.eta_seconds >= 0.0
-                                    ? fmt::format("{} {}: {}/{}, {:.0f} s left", method_traits(p.method).display_name, p.stage, p.done, p.total, p.eta_seconds)
-                                    : fmt::format("{} {}", method_traits(p.method).display_name, p.stage);
+                                    ? fmt::format("{} {}: {}/{}, {:.0f} s left", what, p.stage, p.done, p.total, p.eta_seconds)
+                                    : fmt::format("{} {}", what, p.stage);
     ImGui::ProgressBar(f, ImVec2(-80, 0), overlay.c_str());
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) session_.cancel();
@@ -752,7 +754,8 @@ void EditorPanel::draw_views() {
     if (s.source == kReferenceView) return fmt::format("reference, {} spp", s.reference_spp);
     std::string c = fmt::format("{}: {:.1f} KiB, {:.1f}:1, {:.2f} dB", s.name, static_cast<double>(s.bytes) / 1024.0, s.ratio, s.psnr_eq5_rgb);
     if (std::isfinite(s.image_psnr)) c += fmt::format(", image {:.2f} dB", s.image_psnr);
-    if (!s.current) c += " (encoding...)";
+    if (s.preview) c += " (preview: training...)";
+    else if (!s.current) c += " (encoding...)";
     return c;
   };
   bool hovered = false;

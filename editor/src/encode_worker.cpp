@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "slf/editor/encode_worker.h"
 
+#include <algorithm>
 #include <chrono>
 #include <system_error>
 #include <utility>
@@ -102,12 +103,22 @@ void EncodeWorker::run() {
       pending_.reset();
       running_ = true;
     }
+    // The request's methods in its order, with CEOB's preview before the first slow one.
+    std::vector<std::pair<Method, bool>> jobs;
     for (Method m : request.methods) {
+      const bool slow = m == Method::ceob || m == Method::ksvd;
+      const bool has_preview = std::any_of(jobs.begin(), jobs.end(), [](const auto& j) { return j.second; });
+      if (slow && options_.ceob_preview && !has_preview &&
+          std::find(request.methods.begin(), request.methods.end(), Method::ceob) != request.methods.end())
+        jobs.emplace_back(Method::ceob, true);
+      jobs.emplace_back(m, false);
+    }
+    for (const auto& [m, preview] : jobs) {
       {
         std::lock_guard lock(mutex_);
         if (superseded(request.generation)) break;
       }
-      cook_one(request, m);
+      cook_one(request, m, preview);
     }
     std::lock_guard lock(mutex_);
     running_ = false;
@@ -115,14 +126,17 @@ void EncodeWorker::run() {
   }
 }
 
-void EncodeWorker::cook_one(const Request& request, Method method) {
-  if (options_.before_cook) options_.before_cook(request.generation, method);
+void EncodeWorker::cook_one(const Request& request, Method method, bool preview) {
+  if (options_.before_cook && !preview) options_.before_cook(request.generation, method);
   Encoding e;
   e.generation = request.generation;
   e.method = method;
+  e.preview = preview;
   e.settings = request.settings;
   e.settings.methods = {method};
-  e.settings.output_dir = options_.work_dir / fmt::format("{:06}-{}", request.generation, method_traits(method).name);
+  e.settings.ceob_preview = preview;
+  e.settings.output_dir = options_.work_dir / fmt::format("{:06}-{}{}", request.generation, method_traits(method).name,
+                                                          preview ? "-preview" : "");
   remove_quietly(e.settings.output_dir);
 
   auto stage_start = Clock::now();
@@ -132,6 +146,7 @@ void EncodeWorker::cook_one(const Request& request, Method method) {
     progress_.busy = true;
     progress_.generation = request.generation;
     progress_.method = method;
+    progress_.preview = preview;
   }
   const cook::Progress progress = [&](const cook::ProgressInfo& p) {
     const auto now = Clock::now();

@@ -39,13 +39,14 @@ Session::Session(SessionOptions options) : options_(std::move(options)) {
   fs::create_directories(options_.work_dir);
   if (settings_.cache_dir.empty()) settings_.cache_dir = options_.work_dir / "cache";
   fingerprint_ = fingerprint(settings_);
-  worker_ = std::make_unique<EncodeWorker>(WorkerOptions{options_.work_dir, options_.before_cook});
+  worker_ = std::make_unique<EncodeWorker>(WorkerOptions{options_.work_dir, options_.before_cook, options_.ceob_preview});
   due_ = Clock::now();
   flush();
 }
 
 Session::~Session() {
   worker_.reset(); // joins: no cook writes into work_dir after this
+  while (!previews_.empty()) drop_preview(previews_.begin()->first);
 }
 
 std::string Session::fingerprint(const cook::CookSettings& s) const {
@@ -161,6 +162,7 @@ void Session::schedule(Clock::time_point now) {
         break;
       }
   ++generation_; // whatever is encoding now is stale
+  while (!previews_.empty()) drop_preview(previews_.begin()->first); // of settings no longer current
   submitted_ = 0;
   cancelled_ = false;
   worker_->cancel_before(generation_);
@@ -199,8 +201,16 @@ bool Session::tick(Clock::time_point now) {
   for (Encoding& e : worker_->take_results()) {
     if (e.generation != generation_) continue; // stale: a newer change is pending
     const Method m = e.method;
-    add_to_log(std::move(e));
-    current_[m] = log_.back().id;
+    if (e.preview) {
+      drop_preview(m);
+      LogEntry entry = make_entry(std::move(e));
+      entry.id = kPreviewId | next_preview_id_++;
+      previews_.emplace(m, std::move(entry));
+    } else {
+      add_to_log(std::move(e));
+      current_[m] = log_.back().id;
+      drop_preview(m); // the trained encoding replaces it
+    }
     changed = true;
   }
   for (EncodeFailure& f : worker_->take_failures())
@@ -208,9 +218,17 @@ bool Session::tick(Clock::time_point now) {
   return changed;
 }
 
-void Session::add_to_log(Encoding e) {
+void Session::drop_preview(Method m) {
+  const auto it = previews_.find(m);
+  if (it == previews_.end()) return;
+  std::error_code ec;
+  fs::remove_all(it->second.encoding.settings.output_dir, ec);
+  previews_.erase(it);
+}
+
+LogEntry Session::make_entry(Encoding e) {
   LogEntry entry;
-  entry.id = next_id_++;
+  entry.preview = e.preview;
   entry.fingerprint = fingerprint(e.settings);
   double y = 0.0, rgb = 0.0;
   std::size_t n = 0;
@@ -229,6 +247,12 @@ void Session::add_to_log(Encoding e) {
   if (objects_.empty())
     for (const cook::CookObjectReport& o : e.report.objects) objects_.push_back({o.name, o.hrdfs});
   entry.encoding = std::move(e);
+  return entry;
+}
+
+void Session::add_to_log(Encoding e) {
+  LogEntry entry = make_entry(std::move(e));
+  entry.id = next_id_++;
   log_.push_back(std::move(entry));
   // Beyond the cap, the oldest entry that no view shows goes, with its folder.
   while (log_.size() > options_.max_log) {
@@ -243,11 +267,15 @@ void Session::add_to_log(Encoding e) {
 }
 
 const LogEntry* Session::current(Method m) const {
-  const auto it = current_.find(m);
-  if (it == current_.end()) return nullptr;
-  for (const LogEntry& e : log_)
-    if (e.id == it->second) return &e;
-  return nullptr;
+  const LogEntry* logged = nullptr;
+  if (const auto it = current_.find(m); it != current_.end())
+    for (const LogEntry& e : log_)
+      if (e.id == it->second) logged = &e;
+  const auto preview = previews_.find(m);
+  if (preview != previews_.end() && preview->second.encoding.generation == generation_ &&
+      (logged == nullptr || logged->fingerprint != fingerprint_))
+    return &preview->second;
+  return logged;
 }
 
 bool Session::settled() const {
@@ -255,7 +283,7 @@ bool Session::settled() const {
   const std::string& f = fingerprint_;
   return std::all_of(options_.methods.begin(), options_.methods.end(), [&](Method m) {
     const LogEntry* e = current(m);
-    return e != nullptr && e->fingerprint == f;
+    return e != nullptr && e->fingerprint == f && !e->preview;
   }) || !failures_.empty() || cancelled_;
 }
 

@@ -159,12 +159,15 @@ int scripted(const Options& o) {
     auto settle = [&](const std::string& what) -> bool {
       const auto start = Clock::now();
       // When each view first showed the current settings' encoding, from the step's start.
-      std::map<std::string, double> on_screen;
+      // CEOB's preview (of these settings, before its trained pairs) too.
+      std::map<std::string, double> on_screen, preview_on_screen;
       do {
         frame();
-        for (const editor::ViewStats& v : panel.stats())
-          if (v.source != editor::kReferenceView && v.ready && v.current && !on_screen.count(v.name))
-            on_screen[v.name] = std::chrono::duration<double>(Clock::now() - start).count();
+        const double now = std::chrono::duration<double>(Clock::now() - start).count();
+        for (const editor::ViewStats& v : panel.stats()) {
+          if (v.source != editor::kReferenceView && v.ready && v.current && !on_screen.count(v.name)) on_screen[v.name] = now;
+          if (v.ready && v.preview && !preview_on_screen.count(v.name)) preview_on_screen[v.name] = now;
+        }
         if (tools::cancel_requested()) return false;
         if (std::chrono::duration<double>(Clock::now() - start).count() > o.timeout) {
           status = tools::fail(kTool, ExitCode::internal, fmt::format("{}: not settled after {:.0f} s (--timeout)", what, o.timeout));
@@ -174,15 +177,19 @@ int scripted(const Options& o) {
       for (int i = 0; i < 2; ++i) frame(); // what settled is drawn
       const double s = std::chrono::duration<double>(Clock::now() - start).count();
       std::string line = fmt::format("{}: settled in {:.2f} s", what, s);
-      nlohmann::json shown = nlohmann::json::object();
+      nlohmann::json shown = nlohmann::json::object(), previewed = nlohmann::json::object();
       for (const editor::ViewStats& v : panel.stats())
         if (v.source != editor::kReferenceView) {
+          if (preview_on_screen.count(v.name)) {
+            line += fmt::format("; {} preview on screen after {:.2f} s", v.name, preview_on_screen[v.name]);
+            previewed[v.name] = preview_on_screen[v.name];
+          }
           line += fmt::format("; {} on screen after {:.2f} s ({:.2f} dB, {} bytes, cook {:.2f} s)", v.name, on_screen[v.name], v.psnr_eq5_rgb,
                               v.bytes, v.cook_seconds);
           shown[v.name] = on_screen[v.name];
         }
       fmt::print(stderr, "{}\n", line);
-      step_log.push_back({{"step", what}, {"seconds", s}, {"on_screen_seconds", shown}});
+      step_log.push_back({{"step", what}, {"seconds", s}, {"on_screen_seconds", shown}, {"preview_on_screen_seconds", previewed}});
       return true;
     };
     tools::install_cancel_handler();

@@ -47,6 +47,58 @@ TEST(EditorSession, OpensByEncodingEveryComparedMethod) {
   for (const SceneObjectInfo& o : s.objects()) EXPECT_GT(o.hrdfs, 0u) << o.name;
 }
 
+// CEOB's preview: its unannealed start pairs, on screen before the trained encoding of the same
+// settings, labelled as a preview, never in the log, not "settled"; the trained one replaces it
+// (and its folder goes). A change supersedes a preview like any encoding.
+TEST(EditorSession, CeobShowsItsPreviewUntilTheTrainedEncodingReplacesIt) {
+  Session s(small_session("preview", {Method::ceob}));
+  const LogEntry* seen = nullptr;
+  fs::path preview_dir;
+  double preview_psnr = 0.0;
+  ASSERT_TRUE(tick_until(s, [&] {
+    const LogEntry* e = s.current(Method::ceob);
+    if (e && e->preview && !seen) {
+      seen = e;
+      preview_dir = e->encoding.settings.output_dir;
+      preview_psnr = e->psnr_eq5_rgb;
+      EXPECT_FALSE(s.settled()) << "settled on a preview";
+      EXPECT_TRUE(s.log().empty()) << "a preview went into the log";
+      EXPECT_NE(e->id & kPreviewId, 0u);
+      EXPECT_TRUE(e->encoding.settings.ceob_preview);
+      EXPECT_TRUE(fs::is_regular_file(e->encoding.slf)) << e->encoding.slf;
+      EXPECT_EQ(e->fingerprint, s.settings_fingerprint());
+    }
+    return s.settled();
+  }));
+  ASSERT_TRUE(s.failures().empty()) << s.failures()[0].message;
+  ASSERT_NE(seen, nullptr) << "no preview was shown before the trained encoding";
+  const LogEntry* trained = s.current(Method::ceob);
+  ASSERT_NE(trained, nullptr);
+  EXPECT_FALSE(trained->preview);
+  EXPECT_FALSE(trained->encoding.settings.ceob_preview);
+  ASSERT_EQ(s.log().size(), 1u);
+  EXPECT_EQ(s.log()[0].id, trained->id);
+  EXPECT_FALSE(fs::exists(preview_dir)) << "the replaced preview's folder stayed";
+  EXPECT_GT(preview_psnr, 10.0);
+  // The preview and the trained encoding differ (training did something), and the preview's
+  // settings are the trained one's but for the flag.
+  EXPECT_NE(preview_psnr, trained->psnr_eq5_rgb);
+}
+
+TEST(EditorSession, WithoutPreviewsCeobShowsOnlyTrainedEncodings) {
+  SessionOptions o = small_session("no-preview", {Method::ceob});
+  o.ceob_preview = false;
+  Session s(std::move(o));
+  bool previewed = false;
+  ASSERT_TRUE(tick_until(s, [&] {
+    const LogEntry* e = s.current(Method::ceob);
+    previewed |= e && e->preview;
+    return s.settled();
+  }));
+  EXPECT_FALSE(previewed);
+  EXPECT_EQ(s.log().size(), 1u);
+}
+
 TEST(EditorSession, AChangeEncodesOnceItsDebounceHasPassed) {
   Session s(small_session("debounce"));
   ASSERT_TRUE(settle(s));

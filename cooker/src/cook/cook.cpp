@@ -102,7 +102,10 @@ ObjectEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o,
                        .epsilon = o.epsilon});
     c.storage_fp16 = true;
     // Only CEOB trains on a sample; the other methods keep their default, and so their cache keys.
-    if (method == Method::ceob) c.train_fraction = o.train_fraction;
+    if (method == Method::ceob) {
+      c.train_fraction = o.train_fraction;
+      c.anneal = !s.ceob_preview;
+    }
     p.planes[plane].subsample_2x = plane > 0 && o.chroma_subsample;
   }
   return p;

@@ -574,11 +574,14 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
   // The training subset: K-Means++ seeding inside the cluster picks HRDFs that are far apart
   // radiometrically, so rare highlights are represented (Section 4).
   const std::size_t count = ceob_training_size(nc, p);
-  const std::vector<std::size_t> picked = kmeanspp_seed(cluster, count, derive_seed(seed, 1));
+  // Seeding picks one at a time, so the first k picks are the same however many follow: a
+  // preview (no annealing) needs only those, for the starting pairs.
+  const std::size_t picks = p.anneal ? count : std::min<std::size_t>(count, p.k);
+  const std::vector<std::size_t> picked = kmeanspp_seed(cluster, picks, derive_seed(seed, 1));
   std::vector<Matrix> h;
   std::vector<MatrixF> hf;
-  h.reserve(count);
-  hf.reserve(count);
+  h.reserve(picks);
+  hf.reserve(picks);
   for (std::size_t i : picked) {
     const Eigen::Map<const RowMatrixF> hi(cluster.hrdf(i).data(), m1, m2);
     hf.push_back(hi);
@@ -587,6 +590,7 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
 
   Rng rng(derive_seed(seed, 2));
   Trainer tr{h, hf, p.t, {}, {}, {}, {}, {}, 0.0};
+  out.training_size = count;
   tr.ex.resize(p.k);
   // Exemplar a starts as the singular bases of training HRDF a (the K-Means++ picks are far
   // apart, so the starting pairs are diverse): its own projection is then diagonal, and HRDFs
@@ -597,13 +601,17 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
   // than exemplars fills the rest with random orthogonal pairs.
   for (std::size_t a = 0; a < tr.ex.size(); ++a) {
     Exemplar& e = tr.ex[a];
-    if (a < count) {
+    if (a < picks) {
       std::tie(e.u, e.v) = singular_bases(h[a]);
     } else {
       e.u = random_orthogonal(m1, rng);
       e.v = random_orthogonal(m2, rng);
     }
     e.refresh();
+  }
+  if (!p.anneal) { // the preview: the starting pairs are the dictionary
+    result.start = pack_dictionary(tr.ex);
+    return result;
   }
   tr.s.assign(count, std::vector<SparseS>(p.k));
   tr.energy = Matrix::Zero(static_cast<Eigen::Index>(count), p.k);
@@ -613,7 +621,6 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
   for (std::size_t i = 0; i < count; ++i) mean_energy += tr.norm2[i] = h[i].squaredNorm();
   mean_energy /= static_cast<double>(count);
 
-  out.training_size = count;
   result.start = pack_dictionary(tr.ex);
   if (!(mean_energy > 0.0)) { // all-black cluster: any basis is exact
     result.black = true;
@@ -663,7 +670,10 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
 TrainedDictionary finish_training(const AnnealedPairs& pairs, const HrdfSet& cluster, const CodecParams& p,
                                   CeobTrace& out) {
   const int m1 = cluster.m1, m2 = cluster.m2;
-  if (pairs.black) return order_by_use(pairs.start, fit_cluster(pairs.start, cluster, p), m1, m2);
+  if (pairs.black || pairs.trained.empty()) { // all black, or a preview (CodecParams::anneal)
+    out.kept_start = !pairs.black;
+    return order_by_use(pairs.start, fit_cluster(pairs.start, cluster, p), m1, m2);
+  }
   // Deterministic annealing starts hot, where every exemplar is pulled towards every HRDF, and
   // may settle in a worse minimum of Eq. 1 than the singular-basis start it began from (on a
   // cluster of two distinct 16 x 8 HRDFs and k = 2 the start is exact to fp16, while the
@@ -766,7 +776,7 @@ TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::
   if (cluster.count() == 0) throw std::invalid_argument("CEOB: cannot train on an empty cluster");
   CeobTrace local;
   CeobTrace& out = trace ? *trace : local;
-  if (record || !memo) { // the free-energy record is the tests': anneal afresh
+  if (record || !memo || !p.anneal) { // the tests' record and the preview (cheap): afresh
     const AnnealedPairs pairs = anneal(cluster, p, seed, record);
     out = pairs.trace;
     return finish_training(pairs, cluster, p, out);

@@ -63,6 +63,7 @@ struct ViewStats {
   std::string name;            // "CEOB", ..., "reference"
   bool ready = false;          // something is drawn
   bool current = false;        // of the current settings (false while an encode is pending)
+  bool preview = false;        // CEOB's preview of the current settings (Session::current)
   std::uint64_t log_id = 0;
   std::size_t bytes = 0, raw_bytes = 0;
   double ratio = 0.0, psnr_eq5_y = 0.0, psnr_eq5_rgb = 0.0;

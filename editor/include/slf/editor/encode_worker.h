@@ -28,6 +28,9 @@ namespace slf::editor {
 struct Encoding {
   std::uint64_t generation = 0;
   Method method = Method::ceob;
+  // CEOB's preview: its exemplar pairs as training starts them, not annealed
+  // (CookSettings::ceob_preview), shown while the trained encoding of the same settings runs.
+  bool preview = false;
   cook::CookSettings settings;  // as cooked (methods = {method}, output_dir = its folder)
   std::filesystem::path gltf;   // the cooked scene referencing the asset
   std::filesystem::path slf;    // the asset
@@ -46,6 +49,7 @@ struct WorkerProgress {
   bool busy = false;
   std::uint64_t generation = 0;
   Method method = Method::ceob;
+  bool preview = false;         // CEOB's preview (Encoding::preview)
   std::string stage, item;      // the cook's stage ("bake", "encode", ...) and its item
   std::size_t done = 0, total = 0;
   double stage_seconds = 0.0;   // in this stage so far
@@ -57,6 +61,10 @@ struct WorkerOptions {
   // Called on the worker thread before each cook, with its generation and method (tests hold
   // the worker here to make a result stale on purpose).
   std::function<void(std::uint64_t generation, Method method)> before_cook;
+  // Before CEOB's cook (and K-SVD's, the other slow one), a CEOB preview (Encoding::preview):
+  // annealing is nearly all of CEOB's time, so the preview is on screen in about what CPCA
+  // takes, seconds before the trained pairs.
+  bool ceob_preview = true;
 };
 
 class EncodeWorker {
@@ -88,7 +96,7 @@ private:
     std::vector<Method> methods;
   };
   void run();
-  void cook_one(const Request& request, Method method);
+  void cook_one(const Request& request, Method method, bool preview);
   bool superseded(std::uint64_t generation) const; // callers hold mutex_
 
   WorkerOptions options_;

@@ -30,6 +30,10 @@ struct ParamIssue {
   std::string message;
 };
 
+// The high bit marks a preview's LogEntry::id: views tell encodings apart by id, and a preview
+// is never a log entry.
+inline constexpr std::uint64_t kPreviewId = std::uint64_t{1} << 63;
+
 // One encoding tried, kept for the experiment log.
 struct LogEntry {
   std::uint64_t id = 0; // 1, 2, ... in finishing order
@@ -40,6 +44,7 @@ struct LogEntry {
   double psnr_eq5_y = 0.0;     // Eq. 5 of plane Y, mean over objects
   double psnr_eq5_rgb = 0.0;   // Eq. 5 of the linear RGB reconstruction, mean over objects
   double encode_seconds = 0.0; // the cook's cluster + encode time (0 where it hit the cache)
+  bool preview = false;        // CEOB's preview (Encoding::preview): shown, never in the log
   double ratio() const { return bytes > 0 ? static_cast<double>(raw_bytes) / static_cast<double>(bytes) : 0.0; }
 };
 
@@ -56,6 +61,7 @@ struct SessionOptions {
   double debounce_seconds = 0.3;   // a change waits this long for the next before it encodes
   std::size_t max_log = 256;       // oldest entries (and their folders) go beyond it
   std::function<void(std::uint64_t, Method)> before_cook; // WorkerOptions::before_cook
+  bool ceob_preview = true;        // WorkerOptions::ceob_preview
 };
 
 class Session {
@@ -95,7 +101,8 @@ public:
 
   const std::vector<LogEntry>& log() const { return log_; }
   // The encoding the views show for `m`: that of the current settings once it has finished,
-  // until then the last one shown. nullptr before the first.
+  // until then CEOB's preview of them once that has (LogEntry::preview), else the last one
+  // shown. nullptr before the first.
   const LogEntry* current(Method m) const;
   // Whether every method's current encoding is of the current settings and nothing runs.
   bool settled() const;
@@ -127,7 +134,9 @@ private:
   std::string fingerprint(const cook::CookSettings& s) const;
   void make_current(cook::CookSettings s, Clock::time_point now);
   void schedule(Clock::time_point now);
+  LogEntry make_entry(Encoding e);
   void add_to_log(Encoding e);
+  void drop_preview(Method m);
 
   SessionOptions options_;
   cook::CookSettings settings_;
@@ -140,6 +149,8 @@ private:
   std::vector<LogEntry> log_;
   std::uint64_t next_id_ = 1;
   std::map<Method, std::uint64_t> current_; // method -> log id
+  std::map<Method, LogEntry> previews_;     // of the current generation, until its encoding ends
+  std::uint64_t next_preview_id_ = 1;       // previews' ids: kPreviewId | this, never a log id
   std::vector<EncodeFailure> failures_;
   std::vector<SceneObjectInfo> objects_;
   std::unique_ptr<EncodeWorker> worker_;

@@ -77,6 +77,41 @@ TEST(Ceob, AnnealingMemoGivesWhatAnnealingAfreshGives) {
   EXPECT_FALSE(trace.free_energy.empty());
 }
 
+// The preview (CodecParams::anneal = false): the singular-basis start that training begins
+// from, orthogonal, with no level annealed; training never loses to it on its cluster (it keeps
+// the start where the start is better), and a preview leaves the memo alone.
+TEST(Ceob, PreviewIsTheStartTrainingImprovesOn) {
+  const HrdfPlane p = lobe_plane(48, kM1, kM2, 21);
+  CodecParams preview = small_params();
+  preview.anneal = false;
+  CeobTrace trace;
+  const TrainedDictionary start = train_ceob(as_set(p), preview, 9, &trace);
+  EXPECT_EQ(trace.levels, 0);
+  EXPECT_EQ(trace.sweeps, 0);
+  EXPECT_TRUE(trace.kept_start);
+  EXPECT_EQ(trace.training_size, ceob_training_size(p.n, preview));
+  const std::size_t pair = kM1 * kM1 + kM2 * kM2;
+  ASSERT_EQ(start.values.size(), pair * preview.k);
+  for (std::uint32_t a = 0; a < preview.k; ++a) {
+    const Eigen::Map<const RowMatrix> u(start.values.data() + a * pair, kM1, kM1);
+    EXPECT_LT((u.cast<double>().transpose() * u.cast<double>() / kM1 - Eigen::MatrixXd::Identity(kM1, kM1)).norm(), 1e-5);
+  }
+  const TrainedDictionary trained = train_ceob(as_set(p), small_params(), 9, nullptr, false, /*memo=*/false);
+  EXPECT_NE(start.values, trained.values) << "training changed nothing on this cluster: the test says nothing";
+  // Encoded whole, as one cluster: the squared error of each (no fp16 rounding, training's own
+  // objective).
+  const std::vector<std::uint32_t> one_cluster(p.n, 0);
+  const auto squared_error = [&](const CodecParams& params) {
+    const EncodedPlane e = encode_plane(p, one_cluster, ceob_codec(), params, {.seed = 9, .round_to_fp16 = false});
+    return compare_encoded(p, e, params.peak).sum_squared_error;
+  };
+  const double start_error = squared_error(preview), trained_error = squared_error(small_params());
+  EXPECT_LE(trained_error, start_error * (1.0 + 1e-6)) << "training lost to its own start";
+  EXPECT_LT(trained_error, start_error) << "training did not improve on the start: the test says nothing";
+  // The memo holds no preview: annealing afterwards gives what annealing afresh does.
+  EXPECT_EQ(train_ceob(as_set(p), small_params(), 9).values, trained.values);
+}
+
 TEST(Ceob, FreeEnergyNeverIncreasesWithinATemperature) {
   const HrdfPlane p = lobe_plane(24, kM1, kM2, 2);
   CeobTrace trace;

@@ -75,6 +75,9 @@ struct CookSettings {
   // k HRDFs); every HRDF is then encoded. Smaller trains faster at some cost in quality.
   double train_fraction = 0.5;
   bool chroma_subsample = false;                      // encode Cb, Cr at half angular resolution
+  // CEOB without annealing: the singular-basis start pairs (CodecParams::anneal), in a fraction
+  // of the time. The editor's preview while the trained encoding runs; never in a config.
+  bool ceob_preview = false;
   // The target mode for every object without its own (config "target_psnr" or "budget",
   // --target-psnr / --budget): CEOB searches epsilon, the other methods t (target_search.h).
   std::optional<QualityTarget> target;

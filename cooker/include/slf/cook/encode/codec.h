@@ -42,6 +42,9 @@ struct CodecParams {
   double train_fraction = 0.5;
   // CEOB: training stops when ||M - round(M)||^2 / n_train < this (Section 4).
   double membership_tolerance = 1e-3;
+  // CEOB: false skips annealing and encodes with the exemplar pairs' singular-basis start (a
+  // preview: the editor shows it while the trained pairs are computed; ceob.h).
+  bool anneal = true;
   // K-SVD: dictionary-update iterations.
   std::uint32_t ksvd_iterations = 10;
   // Whether coefficients will be stored at fp16 (encode_plane sets it from

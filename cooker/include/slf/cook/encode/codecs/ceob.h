@@ -56,7 +56,9 @@ struct CeobTrace {
 // trace->free_energy (slower). Deterministic in seed. The annealed pairs of recent clusters are
 // kept in memory and reused where only epsilon differs (ceob.cpp, AnnealMemo); `memo` = false
 // anneals afresh and keeps nothing (benchmarks; the tests that compare the two). A hit returns
-// exactly what annealing afresh would.
+// exactly what annealing afresh would. With params.anneal = false nothing is annealed: the
+// dictionary is the singular-basis start that training begins from (a preview, in a small
+// fraction of the time; trace->kept_start is set and levels = sweeps = 0).
 TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
                              CeobTrace* trace = nullptr, bool record = false, bool memo = true);
 
