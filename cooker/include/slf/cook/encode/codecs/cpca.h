@@ -2,8 +2,8 @@
 // Clustered PCA (the paper, Section 3; Sloan et al. 2003, Miandji et al. 2011): each cluster
 // is the mean HRDF plus k principal directions; an HRDF is stored as its k projections.
 //
-// The principal directions come from power iteration with deflation (Chen et al. 2002) on
-// the smaller Gram matrix: F F^T (nc x nc) when a cluster has fewer HRDFs than values
+// The principal directions are the leading eigenvectors of the smaller Gram matrix (Eigen's
+// symmetric eigensolver): F F^T (nc x nc) when a cluster has fewer HRDFs than values
 // (nc < m1*m2, the case Miandji et al. 2011 make robust), else F^T F. Components beyond the
 // cluster's rank are completed to an orthonormal set, so V always has orthonormal columns.
 #pragma once
@@ -24,7 +24,6 @@ const Codec& cpca_codec();
 struct CpcaModel {
   std::vector<float> dictionary;
   std::vector<double> eigenvalues;
-  int power_iterations = 0; // total over all components
 };
 CpcaModel train_cpca(const HrdfSet& cluster, std::uint32_t k, std::uint64_t seed);
 
