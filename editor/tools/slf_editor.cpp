@@ -160,13 +160,16 @@ int scripted(const Options& o) {
       const auto start = Clock::now();
       // When each view first showed the current settings' encoding, from the step's start.
       // CEOB's preview (of these settings, before its trained pairs) too.
-      std::map<std::string, double> on_screen, preview_on_screen;
+      std::map<std::string, double> on_screen, preview_on_screen, preview_psnr;
       do {
         frame();
         const double now = std::chrono::duration<double>(Clock::now() - start).count();
         for (const editor::ViewStats& v : panel.stats()) {
           if (v.source != editor::kReferenceView && v.ready && v.current && !on_screen.count(v.name)) on_screen[v.name] = now;
-          if (v.ready && v.preview && !preview_on_screen.count(v.name)) preview_on_screen[v.name] = now;
+          if (v.ready && v.preview && !preview_on_screen.count(v.name)) {
+            preview_on_screen[v.name] = now;
+            preview_psnr[v.name] = v.psnr_eq5_rgb;
+          }
         }
         if (tools::cancel_requested()) return false;
         if (std::chrono::duration<double>(Clock::now() - start).count() > o.timeout) {
@@ -181,7 +184,7 @@ int scripted(const Options& o) {
       for (const editor::ViewStats& v : panel.stats())
         if (v.source != editor::kReferenceView) {
           if (preview_on_screen.count(v.name)) {
-            line += fmt::format("; {} preview on screen after {:.2f} s", v.name, preview_on_screen[v.name]);
+            line += fmt::format("; {} preview on screen after {:.2f} s ({:.2f} dB)", v.name, preview_on_screen[v.name], preview_psnr[v.name]);
             previewed[v.name] = preview_on_screen[v.name];
           }
           line += fmt::format("; {} on screen after {:.2f} s ({:.2f} dB, {} bytes, cook {:.2f} s)", v.name, on_screen[v.name], v.psnr_eq5_rgb,
