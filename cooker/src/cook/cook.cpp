@@ -298,6 +298,7 @@ private:
       if (w.samples.points.empty()) continue;
       w.raw_key = raw_slf_cache_key(scene_, w.samples, w.settings.bake);
       if (cached_) {
+        report_.objects[o].bake_cache_entry = raw_slf_cache_path(s_.cache_dir, w.raw_key);
         if (RawSlfCacheLoad hit = load_raw_slf(s_.cache_dir, w.raw_key); hit.slf) {
           w.raw = std::move(*hit.slf);
           w.baked = true;

@@ -46,6 +46,7 @@ std::string cook_report_json(const CookReport& report) {
     json jo{{"name", o.name},           {"placement", o.placement},       {"resolution", o.resolution},
             {"hrdfs", o.hrdfs},         {"bake_cache_hit", o.cache_hit},  {"bake_seconds", o.bake_seconds},
             {"cluster_seconds", o.cluster_seconds}};
+    if (!o.bake_cache_entry.empty()) jo["bake_cache_entry"] = o.bake_cache_entry.string();
     jo["encodings"] = json::array();
     for (const auto& e : o.encodings) {
       json je{{"method", std::string(method_name(e.method))},

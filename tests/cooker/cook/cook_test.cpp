@@ -198,6 +198,17 @@ TEST_F(CookTest, CachesSkipExactlyTheWorkWhoseInputsDidNotChange) {
   EXPECT_EQ(again.encodes, 0u);
   EXPECT_TRUE(again.objects[0].cache_hit);
   EXPECT_TRUE(again.objects[0].encodings[0].cache_hit);
+  // Each object's bake is named in the report, in the cache, and it is that object's.
+  for (std::size_t o = 0; o < again.objects.size(); ++o) {
+    EXPECT_EQ(again.objects[o].bake_cache_entry, first.objects[o].bake_cache_entry);
+    ASSERT_TRUE(fs::is_regular_file(again.objects[o].bake_cache_entry)) << again.objects[o].bake_cache_entry;
+    EXPECT_EQ(again.objects[o].bake_cache_entry.parent_path(), s.cache_dir);
+    const RawSlfCacheLoad entry = load_raw_slf_file(again.objects[o].bake_cache_entry);
+    ASSERT_TRUE(entry.slf) << entry.miss_reason;
+    EXPECT_EQ(entry.slf->n, again.objects[o].hrdfs);
+    EXPECT_EQ(entry.slf->name, again.objects[o].name);
+  }
+  EXPECT_NE(again.objects[0].bake_cache_entry, again.objects[1].bake_cache_entry);
 
   CookSettings codec = s; // codec parameters only: re-encode from the cached RawSlf and clusters
   codec.sparsity = {5, 3, 3};

@@ -109,6 +109,8 @@ struct CookObjectReport {
   int resolution = 0;    // texel grid side (0 in vertex mode)
   std::size_t hrdfs = 0;
   bool cache_hit = false; // the RawSlf came from the cache
+  // With a cache: the object's RawSlf entry there (slf-eval --input and slf-ceob-bench read it).
+  std::filesystem::path bake_cache_entry;
   double bake_seconds = 0.0;
   double cluster_seconds = 0.0;
   struct Encoding {
