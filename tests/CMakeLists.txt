@@ -61,6 +61,12 @@ add_test(NAME slf_eval_cli COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cooker/eval/slf_eval_cli_test.cmake)
 set_tests_properties(slf_eval_cli PROPERTIES LABELS cli)
 
+# scripts/reproduce (docs/results.md's data, plots and pictures) at toy sizes, so the one command
+# that regenerates the results pages keeps working.
+add_test(NAME reproduce.quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/reproduce_quick_test.sh
+  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reproduce_quick)
+set_tests_properties(reproduce.quick PROPERTIES LABELS "cli;gl" TIMEOUT 300)
+
 # Quality pinned by a checked-in table (cooker/eval/quality_pin_test.cpp; scripts/pin-quality
 # regenerates it).
 add_test(NAME quality.sweep COMMAND slf_cooker_tests --gtest_also_run_disabled_tests --gtest_filter=QualityPin.*)
