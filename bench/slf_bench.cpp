@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "slf/cook/encode/codec_registry.h"
+#include "slf/cook/encode/codecs/ceob.h"
 #include "slf/cook/encode/encode_plane.h"
 #include "slf/cook/eval/evaluation.h"
 #include "slf/cook/cluster/kmeans.h"
@@ -91,8 +92,13 @@ Result measure(const HrdfPlane& plane, const std::vector<std::uint32_t>& ids, co
   }
   std::vector<std::vector<float>> dictionaries(clusters);
   auto t0 = Clock::now();
-  for (std::size_t c = 0; c < clusters; ++c)
-    dictionaries[c] = codec.train(HrdfSet{gathered[c], plane.m1, plane.m2}, s.params, derive_seed(1, c)).values;
+  // CEOB trains without its annealing memo: the whole-plane encode before this filled it with
+  // these very clusters, and a memo hit is not training (ceob.h).
+  for (std::size_t c = 0; c < clusters; ++c) {
+    const HrdfSet set{gathered[c], plane.m1, plane.m2};
+    dictionaries[c] = s.method == Method::ceob ? train_ceob(set, s.params, derive_seed(1, c), nullptr, false, /*memo=*/false).values
+                                               : codec.train(set, s.params, derive_seed(1, c)).values;
+  }
   r.train_per_cluster = seconds_since(t0) / static_cast<double>(clusters);
   t0 = Clock::now();
   std::size_t encoded = 0;
