@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
+"""Writes gold_ring.gltf and gold_ring.bin: a scene in the spirit of Figure 1 (c) of Miandji et
+al. 2013, a gold ring with a perfectly specular surface standing on a near-diffuse plane, lit by
+six small spherical lights of different colours, so that the ring casts caustics on the plane
+(light focused by its inner wall, like a bangle on a table).
+
+- Ring: a torus around +Y (major radius 0.35 m, a tube 6 cm across and 16 cm tall), gold with
+  the measured complex IOR (extras.slf_conductor "gold", docs/bake.md) and a delta mirror
+  (extras.slf_perfect_specular), lying on the plane.
+- Plane: 3 m x 3 m at y = 0, a warm white with roughness 0.9 (GGX alpha 0.81): near-diffuse.
+- Lights: six KHR_lights_punctual point lights with extras.radius (small spheres of uniform
+  radiance), in a ring of radius 1.1-1.6 m at heights 0.35-1.4 m, so that each makes its own
+  caustic and highlight.
+
+cook.json cooks the paper's settings at the paper's scale: 128 x 128 texels per object (the
+ring's lightmap chart and the plane's), 32 x 16 directions, tau = 32 for the plane and one
+cluster for the ring, as the paper did, k = 16, t = 32/16/16. content/README.md has the numbers.
+
+Standard library only; deterministic (the same script gives byte-identical files). The build
+never runs this script; the generated files are committed.
+
+Usage: python3 make_gold_ring.py [output_folder]   (default: this script's folder)
+"""
+
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from gltf_gen import Writer, add_quads, new_geom, pbr, r6, torus, write  # noqa: E402
+
+NAME = "gold_ring"
+PLANE = 3.0  # metres on a side, centred under the ring
+
+# name, position, radius (m), linear RGB radiance of the light's surface.
+LIGHTS = [
+    ("WarmKey", (1.2, 1.4, 0.9), 0.06, (60.0, 46.0, 30.0)),
+    ("CoolFill", (-1.4, 1.0, 0.5), 0.08, (18.0, 26.0, 40.0)),
+    ("WhiteBack", (0.2, 1.2, -1.5), 0.05, (50.0, 50.0, 50.0)),
+    ("RedGrazing", (-0.9, 0.35, -1.1), 0.05, (45.0, 8.0, 5.0)),
+    ("GreenGrazing", (1.3, 0.4, -0.6), 0.05, (8.0, 40.0, 10.0)),
+    ("AmberLow", (-0.2, 0.6, 1.5), 0.07, (35.0, 22.0, 6.0)),
+]
+
+
+def plane():
+    g = new_geom()
+    h = PLANE / 2
+    add_quads(g, [((-h, 0.0, h), (PLANE, 0.0, 0.0), (0.0, 0.0, -PLANE))])  # normal +Y
+    return g
+
+
+def light(name, centre, radius, radiance):
+    # A point light with extras.radius r emits the uniform radiance color * intensity / (pi r^2).
+    peak = max(radiance)
+    color = [r6(c / peak) for c in radiance]
+    return {"name": name, "type": "point", "color": color, "intensity": r6(peak * math.pi * radius * radius),
+            "extras": {"radius": radius}}
+
+
+def build():
+    w = Writer()
+    materials = [
+        pbr("GoldMirror", (1.0, 0.766, 0.336), 1.0, 0.0,
+            extras={"slf_conductor": "gold", "slf_perfect_specular": True}),
+        pbr("NearDiffuse", (0.8, 0.76, 0.7), 0.0, 0.9),
+    ]
+    ring_height = 0.16
+    meshes = [
+        {"name": "Ring", "primitives": [w.primitive(torus(0.35, 0.03, 64, 16, height=ring_height), "Ring", 0)]},
+        {"name": "Plane", "primitives": [w.primitive(plane(), "Plane", 1)]},
+    ]
+    nodes = [
+        {"name": "Ring", "mesh": 0, "translation": [0.0, ring_height / 2, 0.0]},
+        {"name": "Plane", "mesh": 1},
+    ]
+    for i, (name, centre, _, _) in enumerate(LIGHTS):
+        nodes.append({"name": name, "translation": list(centre), "extensions": {"KHR_lights_punctual": {"light": i}}})
+    # From the front and above, looking down at the ring: at (0, 1.5, 2.0), pitched down.
+    pitch = math.atan2(1.5, 2.0) / 2
+    nodes.append({"name": "Camera", "camera": 0, "translation": [0.0, 1.5, 2.0],
+                  "rotation": [r6(-math.sin(pitch)), 0.0, 0.0, r6(math.cos(pitch))]})
+    gltf = {
+        "asset": {"version": "2.0", "generator": "slfkit content/gold_ring/make_gold_ring.py",
+                  "copyright": "slfkit authors, CC0 1.0",
+                  "extras": {"slfkit_content": "gold_ring", "units": "metres", "license": "CC0-1.0"}},
+        "extensionsUsed": ["KHR_lights_punctual"],
+        "scene": 0,
+        "scenes": [{"name": "GoldRing", "nodes": list(range(len(nodes)))}],
+        "nodes": nodes,
+        "meshes": meshes,
+        "materials": materials,
+        "cameras": [{"name": "FrontView", "type": "perspective",
+                     "perspective": {"yfov": r6(math.radians(40.0)), "aspectRatio": r6(4.0 / 3.0),
+                                     "znear": 0.05, "zfar": 100.0}}],
+        "extensions": {"KHR_lights_punctual": {"lights": [light(*l) for l in LIGHTS]}},
+        "accessors": w.accessors,
+        "bufferViews": w.views,
+        "buffers": [{"name": NAME, "uri": NAME + ".bin", "byteLength": len(w.bin)}],
+    }
+    return gltf, bytes(w.bin), meshes
+
+
+def main():
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
+    gltf, data, meshes = build()
+    write(out, NAME, gltf, data, meshes)
+
+
+if __name__ == "__main__":
+    main()
