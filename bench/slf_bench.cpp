@@ -92,8 +92,8 @@ Result measure(const HrdfPlane& plane, const std::vector<std::uint32_t>& ids, co
   }
   std::vector<std::vector<float>> dictionaries(clusters);
   auto t0 = Clock::now();
-  // CEOB trains without its annealing memo: the whole-plane encode before this filled it with
-  // these very clusters, and a memo hit is not training (ceob.h).
+  // CEOB trains without its annealing memo: the whole-plane encode before this (main) filled it
+  // with these very clusters, parameters and seeds, and a memo hit is not training (ceob.h).
   for (std::size_t c = 0; c < clusters; ++c) {
     const HrdfSet set{gathered[c], plane.m1, plane.m2};
     dictionaries[c] = s.method == Method::ceob ? train_ceob(set, s.params, derive_seed(1, c), nullptr, false, /*memo=*/false).values

@@ -46,7 +46,9 @@ Session::Session(SessionOptions options) : options_(std::move(options)) {
 
 Session::~Session() {
   worker_.reset(); // joins: no cook writes into work_dir after this
-  while (!previews_.empty()) drop_preview(previews_.begin()->first);
+  std::error_code ec;
+  for (const auto& preview : previews_) fs::remove_all(preview.second.encoding.settings.output_dir, ec);
+  for (const fs::path& dir : retired_previews_) fs::remove_all(dir, ec);
 }
 
 std::string Session::fingerprint(const cook::CookSettings& s) const {
@@ -172,6 +174,7 @@ void Session::cancel() {
   due_.reset();
   ++generation_;
   worker_->cancel_before(generation_);
+  while (!previews_.empty()) drop_preview(previews_.begin()->first);
   cancelled_ = true;
 }
 
@@ -182,7 +185,7 @@ void Session::flush() {
   std::vector<Method> missing;
   for (Method m : options_.methods) {
     const LogEntry* e = current(m);
-    if (e == nullptr || e->fingerprint != f) missing.push_back(m);
+    if (e == nullptr || e->fingerprint != f || e->preview) missing.push_back(m);
   }
   if (generation_ == 0) ++generation_;
   submitted_ = missing.size();
@@ -221,9 +224,16 @@ bool Session::tick(Clock::time_point now) {
 void Session::drop_preview(Method m) {
   const auto it = previews_.find(m);
   if (it == previews_.end()) return;
-  std::error_code ec;
-  fs::remove_all(it->second.encoding.settings.output_dir, ec);
+  // Its folder goes later, not now: a view (or the scene's geometry, loaded from the first
+  // encoding shown) may still be reading it on its own thread. Past kRetiredPreviews dropped
+  // ones, the oldest is long replaced everywhere.
+  retired_previews_.push_back(it->second.encoding.settings.output_dir);
   previews_.erase(it);
+  while (retired_previews_.size() > kRetiredPreviews) {
+    std::error_code ec;
+    fs::remove_all(retired_previews_.front(), ec);
+    retired_previews_.pop_front();
+  }
 }
 
 LogEntry Session::make_entry(Encoding e) {

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <future>
 #include <memory>
+#include <thread>
 #include <iterator>
 
 #include <gtest/gtest.h>
@@ -48,41 +49,51 @@ TEST(EditorSession, OpensByEncodingEveryComparedMethod) {
 }
 
 // CEOB's preview: its unannealed start pairs, on screen before the trained encoding of the same
-// settings, labelled as a preview, never in the log, not "settled"; the trained one replaces it
-// (and its folder goes). A change supersedes a preview like any encoding.
+// settings, labelled as a preview, never in the log, not "settled"; the trained one replaces it.
+// The trained cook is held (before_cook is not called for previews) until the preview has been
+// seen, so the two cannot arrive in one batch. The preview's folder outlives its replacement
+// (a view may still be reading it) and goes with the session.
 TEST(EditorSession, CeobShowsItsPreviewUntilTheTrainedEncodingReplacesIt) {
-  Session s(small_session("preview", {Method::ceob}));
-  const LogEntry* seen = nullptr;
+  auto seen_preview = std::make_shared<std::atomic<bool>>(false);
+  SessionOptions o = small_session("preview", {Method::ceob});
+  o.before_cook = [seen_preview](std::uint64_t, Method) {
+    const auto start = Clock::now();
+    while (!*seen_preview && Clock::now() - start < std::chrono::seconds(60)) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  };
   fs::path preview_dir;
-  double preview_psnr = 0.0;
-  ASSERT_TRUE(tick_until(s, [&] {
-    const LogEntry* e = s.current(Method::ceob);
-    if (e && e->preview && !seen) {
-      seen = e;
-      preview_dir = e->encoding.settings.output_dir;
-      preview_psnr = e->psnr_eq5_rgb;
-      EXPECT_FALSE(s.settled()) << "settled on a preview";
-      EXPECT_TRUE(s.log().empty()) << "a preview went into the log";
-      EXPECT_NE(e->id & kPreviewId, 0u);
-      EXPECT_TRUE(e->encoding.settings.ceob_preview);
-      EXPECT_TRUE(fs::is_regular_file(e->encoding.slf)) << e->encoding.slf;
-      EXPECT_EQ(e->fingerprint, s.settings_fingerprint());
-    }
-    return s.settled();
-  }));
-  ASSERT_TRUE(s.failures().empty()) << s.failures()[0].message;
-  ASSERT_NE(seen, nullptr) << "no preview was shown before the trained encoding";
-  const LogEntry* trained = s.current(Method::ceob);
-  ASSERT_NE(trained, nullptr);
-  EXPECT_FALSE(trained->preview);
-  EXPECT_FALSE(trained->encoding.settings.ceob_preview);
-  ASSERT_EQ(s.log().size(), 1u);
-  EXPECT_EQ(s.log()[0].id, trained->id);
-  EXPECT_FALSE(fs::exists(preview_dir)) << "the replaced preview's folder stayed";
-  EXPECT_GT(preview_psnr, 10.0);
-  // The preview and the trained encoding differ (training did something), and the preview's
-  // settings are the trained one's but for the flag.
-  EXPECT_NE(preview_psnr, trained->psnr_eq5_rgb);
+  {
+    Session s(std::move(o));
+    const LogEntry* seen = nullptr;
+    double preview_psnr = 0.0;
+    ASSERT_TRUE(tick_until(s, [&] {
+      const LogEntry* e = s.current(Method::ceob);
+      if (e && e->preview && !seen) {
+        seen = e;
+        preview_dir = e->encoding.settings.output_dir;
+        preview_psnr = e->psnr_eq5_rgb;
+        EXPECT_FALSE(s.settled()) << "settled on a preview";
+        EXPECT_TRUE(s.log().empty()) << "a preview went into the log";
+        EXPECT_NE(e->id & kPreviewId, 0u);
+        EXPECT_TRUE(e->encoding.settings.ceob_preview);
+        EXPECT_TRUE(fs::is_regular_file(e->encoding.slf)) << e->encoding.slf;
+        EXPECT_EQ(e->fingerprint, s.settings_fingerprint());
+        *seen_preview = true;
+      }
+      return s.settled();
+    }));
+    ASSERT_TRUE(s.failures().empty()) << s.failures()[0].message;
+    ASSERT_NE(seen, nullptr) << "no preview was shown before the trained encoding";
+    const LogEntry* trained = s.current(Method::ceob);
+    ASSERT_NE(trained, nullptr);
+    EXPECT_FALSE(trained->preview);
+    EXPECT_FALSE(trained->encoding.settings.ceob_preview);
+    ASSERT_EQ(s.log().size(), 1u);
+    EXPECT_EQ(s.log()[0].id, trained->id);
+    EXPECT_TRUE(fs::exists(preview_dir)) << "the replaced preview's folder went at once (a view may still read it)";
+    EXPECT_GT(preview_psnr, 10.0);
+    EXPECT_NE(preview_psnr, trained->psnr_eq5_rgb) << "training changed nothing: the test says nothing";
+  }
+  EXPECT_FALSE(fs::exists(preview_dir)) << "the preview's folder outlived the session";
 }
 
 TEST(EditorSession, WithoutPreviewsCeobShowsOnlyTrainedEncodings) {

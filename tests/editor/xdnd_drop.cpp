@@ -9,11 +9,6 @@
 // <window name> is the window's WM_NAME, exactly or as an ECMAScript regex matching all of it.
 // Exit 0 once the window has finished the drop and accepted it; 1 when a step fails or times
 // out (each waits at most 10 s), saying which; 2 for bad arguments.
-#include <X11/Xatom.h>
-#include <X11/Xlib.h>
-#include <X11/Xutil.h>
-#include <poll.h>
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -24,6 +19,12 @@
 #include <regex>
 #include <string>
 #include <thread>
+
+// After the standard headers: X11's macros (None, Status, True) would clash with them.
+#include <X11/Xatom.h>
+#include <X11/Xlib.h>
+#include <X11/Xutil.h>
+#include <poll.h>
 
 namespace {
 

@@ -17,10 +17,10 @@ for f in results-fig4.png results-fig4-baked.png images/results-compare-alpha-0.
 done
 # The quick sweeps: 4 methods x 2 coefficient counts, one roughness each.
 for csv in results-fig4.csv results-fig4-baked.csv; do
-  rows=$(tail -n +2 "$work/$csv" | grep -c '^0.05,\(ceob\|cpca\|ksvd\|sh\),[24],[0-9.]*,')
+  rows=$(tail -n +2 "$work/$csv" | grep -c '^0.05,\(ceob\|cpca\|ksvd\|sh\),[24],[0-9.]*,' || true)
   [ "$rows" -eq 8 ] || fail "$csv has $rows rows of the 8 expected: $(cat "$work/$csv")"
 done
-views=$(grep -c '^| \(CEOB\|CPCA\|SH\) | [0-9.]* | [0-9.]*:1 | [0-9]* |' "$work/tables.md")
+views=$(grep -c '^| \(CEOB\|CPCA\|SH\) | [0-9.]* | [0-9.]*:1 | [0-9]* |' "$work/tables.md" || true)
 [ "$views" -eq 3 ] || fail "tables.md has $views view rows of 3: $(cat "$work/tables.md")"
 # The heat maps differ from the plain views (the error view was switched on).
 cmp -s "$work/images/results-compare-alpha-0.05.png" "$work/images/results-heat-map-alpha-0.05.png" && fail "the heat-map picture is the plain one"

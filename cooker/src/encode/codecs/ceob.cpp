@@ -729,6 +729,7 @@ public:
     feed(p.t);
     feed(p.train_fraction);
     feed(p.membership_tolerance);
+    feed(p.anneal); // train_ceob never stores a preview; keyed anyway, so it never could match one
     feed(seed);
     XXH3_128bits_update(state, cluster.values.data(), cluster.values.size_bytes());
     const Key key{XXH3_128bits_digest(state)};

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -150,6 +151,8 @@ private:
   std::uint64_t next_id_ = 1;
   std::map<Method, std::uint64_t> current_; // method -> log id
   std::map<Method, LogEntry> previews_;     // of the current generation, until its encoding ends
+  static constexpr std::size_t kRetiredPreviews = 8;
+  std::deque<std::filesystem::path> retired_previews_; // dropped previews' folders, deleted later
   std::uint64_t next_preview_id_ = 1;       // previews' ids: kPreviewId | this, never a log id
   std::vector<EncodeFailure> failures_;
   std::vector<SceneObjectInfo> objects_;

@@ -112,6 +112,24 @@ TEST(Ceob, PreviewIsTheStartTrainingImprovesOn) {
   EXPECT_EQ(train_ceob(as_set(p), small_params(), 9).values, trained.values);
 }
 
+// The preview is exactly the start training begins from: on a cluster where training keeps its
+// start (two distinct HRDFs, k = 2: each start pair is exact, docs/codecs.md), the trained
+// dictionary and the preview are the same values.
+TEST(Ceob, PreviewEqualsTheStartTrainingKeeps) {
+  const HrdfPlane lobes = lobe_plane(2, kM1, kM2, 5);
+  HrdfPlane p(24, kM1, kM2);
+  for (std::size_t i = 0; i < p.n; ++i) std::copy_n(lobes.hrdf(i % 2).begin(), p.hrdf_size(), p.hrdf(i).begin());
+  CodecParams params{.k = 2, .t = 8, .epsilon = 0.0, .peak = 4.0};
+  CeobTrace trace;
+  const TrainedDictionary trained = train_ceob(as_set(p), params, 3, &trace, false, /*memo=*/false);
+  ASSERT_TRUE(trace.kept_start) << "training did not keep its start here: the test says nothing";
+  ASSERT_GT(trace.sweeps, 0);
+  params.anneal = false;
+  const TrainedDictionary preview = train_ceob(as_set(p), params, 3);
+  EXPECT_EQ(preview.values, trained.values);
+  EXPECT_EQ(preview.useful, trained.useful);
+}
+
 TEST(Ceob, FreeEnergyNeverIncreasesWithinATemperature) {
   const HrdfPlane p = lobe_plane(24, kM1, kM2, 2);
   CeobTrace trace;
