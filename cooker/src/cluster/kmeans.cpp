@@ -82,8 +82,12 @@ std::vector<std::size_t> kmeanspp_seed(const HrdfSet& data, std::size_t count, s
     }
     chosen.push_back(next);
     const std::span<const float> c = data.hrdf(next);
-    for (std::size_t i = 0; i < n; ++i)
-      if (nearest[i] >= 0.0) nearest[i] = std::min(nearest[i], l1_distance(data.hrdf(i), c));
+    // Each distance on its own, so threads change nothing; seeding CEOB's training half of a
+    // one-cluster object (the paper's ring: 8 192 picks of 16 384 HRDFs) is n^2/2 distances.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i)
+        if (nearest[i] >= 0.0) nearest[i] = std::min(nearest[i], l1_distance(data.hrdf(i), c));
+    });
     nearest[next] = -1.0;
   }
   return chosen;

@@ -17,6 +17,8 @@
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <glm/gtc/packing.hpp>
 #include <xxhash.h>
 
@@ -167,21 +169,28 @@ struct Trainer {
   std::size_t n() const { return h.size(); }
   std::size_t k() const { return ex.size(); }
 
+  // The updates split over HRDFs (S) or exemplars (U, V) across threads: every (i, a) or a is
+  // computed alone, by the same operations whichever thread runs it, so training gives the same
+  // bits on any number of threads. A cluster is one task of encode_plane's loop, so without this
+  // an object clustered as one (the paper's ring) trained on one core.
+
   // S update for every (i, a), then E_ia by Parseval: ||H||^2 - ||S||^2 (the dropped
   // coefficients' energy), exact because S holds projection entries and U, V are orthogonal.
   void update_s() {
-    for (std::size_t i = 0; i < n(); ++i) {
-      for (std::size_t a = 0; a < k(); ++a) {
-        const MatrixF p = ex[a].uf.transpose() * hf[i] * ex[a].vf;
-        sparsify(p, t, s[i][a]);
-        energy(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a)) = std::max(0.0, norm2[i] - s[i][a].kept_energy);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n()), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        for (std::size_t a = 0; a < k(); ++a) {
+          const MatrixF p = ex[a].uf.transpose() * hf[i] * ex[a].vf;
+          sparsify(p, t, s[i][a]);
+          energy(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a)) = std::max(0.0, norm2[i] - s[i][a].kept_energy);
+        }
       }
-    }
+    });
   }
 
   // U_a = polar(Y_a), Y_a = sum_i M_ia H_i V_a S_ia^T (Eq. 2).
   void update_u() {
-    for (std::size_t a = 0; a < k(); ++a) {
+    tbb::parallel_for(std::size_t{0}, k(), [&](std::size_t a) {
       Matrix y = Matrix::Zero(ex[a].u.rows(), ex[a].u.cols());
       for (std::size_t i = 0; i < n(); ++i) {
         const double w = membership(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
@@ -192,12 +201,12 @@ struct Trainer {
       }
       if (y.squaredNorm() > 0.0) ex[a].u = polar_factor(y);
       ex[a].refresh();
-    }
+    });
   }
 
   // V_a = polar(Z_a), Z_a = sum_i M_ia H_i^T U_a S_ia (Eq. 2).
   void update_v() {
-    for (std::size_t a = 0; a < k(); ++a) {
+    tbb::parallel_for(std::size_t{0}, k(), [&](std::size_t a) {
       Matrix z = Matrix::Zero(ex[a].v.rows(), ex[a].v.cols());
       for (std::size_t i = 0; i < n(); ++i) {
         const double w = membership(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
@@ -208,7 +217,7 @@ struct Trainer {
       }
       if (z.squaredNorm() > 0.0) ex[a].v = polar_factor(z);
       ex[a].refresh();
-    }
+    });
   }
 
   // M_ia = 1 / sum_b exp(beta (E_ia - E_ib)) (Eq. 2), evaluated as a shifted softmax.
