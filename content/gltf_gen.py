@@ -12,6 +12,7 @@ import json
 import math
 import os
 import struct
+import sys
 
 # Lightmap (TEXCOORD_1) gutter around and between charts, in UV units: two texels at 64x64,
 # matching the placement's default of two dilation rings.
@@ -320,3 +321,30 @@ def write(out, name, gltf, data, meshes):
         total += n
         print(f"{name}: {m['name']}: {n} triangles")
     print(f"{name}: total: {total} triangles" + ("" if data is None else f", {len(data)} bytes of buffer"))
+
+
+def floor_quad(size):
+    """A square of `size` metres at y = 0 centred on the origin, normal +Y: a ground plane."""
+    g = new_geom()
+    h = size / 2
+    add_quads(g, [((-h, 0.0, h), (size, 0.0, 0.0), (0.0, 0.0, -size))])
+    return g
+
+
+def sphere_light(name, centre, radius, radiance):
+    """A KHR_lights_punctual point light with extras.radius r, which slfkit imports as a small
+    sphere of uniform radiance color * intensity / (pi r^2) (docs/import.md): intensity is the
+    peak of the linear RGB `radiance` times pi r^2, color the radiance over that peak. `centre`
+    is the caller's to put on the light's node."""
+    peak = max(radiance)
+    color = [r6(c / peak) for c in radiance]
+    return {"name": name, "type": "point", "color": color, "intensity": r6(peak * math.pi * radius * radius),
+            "extras": {"radius": radius}}
+
+
+def generate(script, name, build):
+    """A generator's entry point: build() -> (gltf, bin bytes, meshes), written as <name>.gltf and
+    <name>.bin into argv[1], or the folder of `script` (the generator's __file__)."""
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(script))
+    gltf, data, meshes = build()
+    write(out, name, gltf, data, meshes)

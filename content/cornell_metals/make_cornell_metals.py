@@ -19,7 +19,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from gltf_gen import (Writer, add_quads, box, new_geom, pbr, quad_down, quat_y, r6, sphere,  # noqa: E402
-                      torus, write)
+                      torus, generate)
 
 NAME = "cornell_metals"
 
@@ -121,11 +121,5 @@ def build():
 
 
 
-def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-    gltf, data, meshes = build()
-    write(out, NAME, gltf, data, meshes)
-
-
 if __name__ == "__main__":
-    main()
+    generate(__file__, NAME, build)

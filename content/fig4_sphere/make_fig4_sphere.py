@@ -22,7 +22,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from gltf_gen import Writer, add_quads, new_geom, pbr, r6, sphere, write  # noqa: E402
+from gltf_gen import Writer, floor_quad, pbr, r6, sphere, sphere_light, write  # noqa: E402
 
 BIN = "fig4_sphere"
 ALPHAS = [("0_5", 0.5), ("0_05", 0.05), ("0_005", 0.005)]
@@ -37,23 +37,9 @@ ALBEDO = (0.5, 0.35, 0.25)  # GlossyMaterial::albedo
 GROUND = 8.0                # metres on a side, centred under the sphere
 
 
-def ground():
-    g = new_geom()
-    h = GROUND / 2
-    add_quads(g, [((-h, 0.0, h), (GROUND, 0.0, 0.0), (0.0, 0.0, -GROUND))])  # normal +Y
-    return g
-
-
-def light(name, centre, radius, radiance):
-    peak = max(radiance)
-    color = [r6(c / peak) for c in radiance]
-    return {"name": name, "type": "point", "color": color, "intensity": r6(peak * math.pi * radius * radius),
-            "extras": {"radius": radius}}
-
-
 def build():
     w = Writer()
-    meshes_geometry = [("Sphere", sphere(1.0, 48, 24)), ("Ground", ground())]
+    meshes_geometry = [("Sphere", sphere(1.0, 48, 24)), ("Ground", floor_quad(GROUND))]
     # One buffer for the three files: accessors do not depend on the material.
     prims = [(name, w.primitive(g, name, 0)) for name, g in meshes_geometry]
     scenes = []
@@ -85,7 +71,7 @@ def build():
             "cameras": [{"name": "FrontView", "type": "perspective",
                          "perspective": {"yfov": r6(math.radians(40.0)), "aspectRatio": r6(4.0 / 3.0),
                                          "znear": 0.05, "zfar": 100.0}}],
-            "extensions": {"KHR_lights_punctual": {"lights": [light(*l) for l in LIGHTS]}},
+            "extensions": {"KHR_lights_punctual": {"lights": [sphere_light(*l) for l in LIGHTS]}},
             "accessors": w.accessors,
             "bufferViews": w.views,
             "buffers": [{"name": BIN, "uri": BIN + ".bin", "byteLength": len(w.bin)}],

@@ -28,7 +28,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from gltf_gen import Writer, add_quads, new_geom, pbr, r6, torus, write  # noqa: E402
+from gltf_gen import Writer, floor_quad, generate, pbr, r6, sphere_light, torus  # noqa: E402
 
 NAME = "gold_ring"
 PLANE = 3.0  # metres on a side, centred under the ring
@@ -44,21 +44,6 @@ LIGHTS = [
 ]
 
 
-def plane():
-    g = new_geom()
-    h = PLANE / 2
-    add_quads(g, [((-h, 0.0, h), (PLANE, 0.0, 0.0), (0.0, 0.0, -PLANE))])  # normal +Y
-    return g
-
-
-def light(name, centre, radius, radiance):
-    # A point light with extras.radius r emits the uniform radiance color * intensity / (pi r^2).
-    peak = max(radiance)
-    color = [r6(c / peak) for c in radiance]
-    return {"name": name, "type": "point", "color": color, "intensity": r6(peak * math.pi * radius * radius),
-            "extras": {"radius": radius}}
-
-
 def build():
     w = Writer()
     materials = [
@@ -69,7 +54,7 @@ def build():
     ring_height = 0.16
     meshes = [
         {"name": "Ring", "primitives": [w.primitive(torus(0.35, 0.03, 64, 16, height=ring_height), "Ring", 0)]},
-        {"name": "Plane", "primitives": [w.primitive(plane(), "Plane", 1)]},
+        {"name": "Plane", "primitives": [w.primitive(floor_quad(PLANE), "Plane", 1)]},
     ]
     nodes = [
         {"name": "Ring", "mesh": 0, "translation": [0.0, ring_height / 2, 0.0]},
@@ -94,7 +79,7 @@ def build():
         "cameras": [{"name": "FrontView", "type": "perspective",
                      "perspective": {"yfov": r6(math.radians(40.0)), "aspectRatio": r6(4.0 / 3.0),
                                      "znear": 0.05, "zfar": 100.0}}],
-        "extensions": {"KHR_lights_punctual": {"lights": [light(*l) for l in LIGHTS]}},
+        "extensions": {"KHR_lights_punctual": {"lights": [sphere_light(*l) for l in LIGHTS]}},
         "accessors": w.accessors,
         "bufferViews": w.views,
         "buffers": [{"name": NAME, "uri": NAME + ".bin", "byteLength": len(w.bin)}],
@@ -102,11 +87,5 @@ def build():
     return gltf, bytes(w.bin), meshes
 
 
-def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-    gltf, data, meshes = build()
-    write(out, NAME, gltf, data, meshes)
-
-
 if __name__ == "__main__":
-    main()
+    generate(__file__, NAME, build)

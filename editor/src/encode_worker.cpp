@@ -105,12 +105,13 @@ void EncodeWorker::run() {
     }
     // The request's methods in its order, with CEOB's preview before the first slow one.
     std::vector<std::pair<Method, bool>> jobs;
+    bool preview_due = options_.ceob_preview &&
+                       std::find(request.methods.begin(), request.methods.end(), Method::ceob) != request.methods.end();
     for (Method m : request.methods) {
-      const bool slow = m == Method::ceob || m == Method::ksvd;
-      const bool has_preview = std::any_of(jobs.begin(), jobs.end(), [](const auto& j) { return j.second; });
-      if (slow && options_.ceob_preview && !has_preview &&
-          std::find(request.methods.begin(), request.methods.end(), Method::ceob) != request.methods.end())
+      if (preview_due && (m == Method::ceob || m == Method::ksvd)) {
         jobs.emplace_back(Method::ceob, true);
+        preview_due = false;
+      }
       jobs.emplace_back(m, false);
     }
     for (const auto& [m, preview] : jobs) {

@@ -618,10 +618,8 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
     }
     e.refresh();
   }
-  if (!p.anneal) { // the preview: the starting pairs are the dictionary
-    result.start = pack_dictionary(tr.ex);
-    return result;
-  }
+  result.start = pack_dictionary(tr.ex);
+  if (!p.anneal) return result; // the preview: the starting pairs are the dictionary
   tr.s.assign(count, std::vector<SparseS>(p.k));
   tr.energy = Matrix::Zero(static_cast<Eigen::Index>(count), p.k);
   tr.membership = Matrix::Constant(static_cast<Eigen::Index>(count), p.k, 1.0 / p.k);
@@ -630,7 +628,6 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
   for (std::size_t i = 0; i < count; ++i) mean_energy += tr.norm2[i] = h[i].squaredNorm();
   mean_energy /= static_cast<double>(count);
 
-  result.start = pack_dictionary(tr.ex);
   if (!(mean_energy > 0.0)) { // all-black cluster: any basis is exact
     result.black = true;
     return result;
