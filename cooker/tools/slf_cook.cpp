@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
   std::uint64_t budget = 0;
   int resolution = 0, spp = 0, lod_levels = 0, threads = 0;
   std::uint64_t seed = 0;
-  bool quiet = false, chroma = false, no_gltf = false;
+  bool quiet = false, chroma = false, no_gltf = false, no_cluster_means = false;
   app.add_option("scene", scene, "Scene (.gltf or .glb)")->required();
   app.add_option("-o,--output", out, "Output folder: <scene>.slf and <scene>.gltf (or .glb)");
   app.add_option("--config", config, "JSON config (docs/cook.md); flags override it");
@@ -140,6 +140,8 @@ int main(int argc, char** argv) {
   app.add_option("--placement", placement, "auto (texels where a UV set allows, else vertices), texel, vertex")
       ->check(CLI::IsMember({"auto", "texel", "vertex"}));
   app.add_flag("--chroma-subsample", chroma, "Encode Cb and Cr at half angular resolution");
+  app.add_flag("--no-cluster-means", no_cluster_means,
+               "CEOB without cluster means (the paper's codec): never encode a cluster less its mean");
   app.add_option("--environment", environment, "Environment: r,g,b radiance or a lat-long .hdr");
   app.add_option("--seed", seed, "Random seed (same seed, same output)");
   app.add_option("--threads", threads, "Worker threads (0: all cores)");
@@ -197,6 +199,7 @@ int main(int argc, char** argv) {
       s.placement.mode = placement == "texel" ? PlacementMode::texel
                          : placement == "vertex" ? PlacementMode::vertex : PlacementMode::automatic;
     if (given("--chroma-subsample")) s.chroma_subsample = chroma;
+    if (given("--no-cluster-means")) s.cluster_means = !no_cluster_means;
     if (given("--environment")) {
       ImportOptions::EnvironmentOverride env;
       float r = 0, g = 0, b = 0;

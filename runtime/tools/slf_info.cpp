@@ -8,6 +8,7 @@
 //   --json                        the same as one JSON document on stdout
 //
 // Exit codes (docs/format.md): 0 valid, 1 invalid file, 2 invalid arguments, 3 I/O failure.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -157,6 +158,12 @@ int info(const std::string& path, bool json) {
       const SectionBytes b = plane_bytes(f, o, p);
       std::size_t layers = 0;
       for (std::size_t i = 0; i < e.n(); ++i) layers = std::max(layers, e.coefficient_count(i));
+      std::size_t means = 0; // CEOB clusters encoded less their mean (docs/codecs.md, "Cluster means")
+      if (e.method == Method::ceob)
+        for (std::size_t c = 0; c < e.clusters(); ++c) {
+          const float* mean = e.cluster_dictionary(c);
+          means += std::any_of(mean, mean + e.hrdf_size(), [](float v) { return v != 0.0f; });
+        }
       jo["planes"].push_back({{"plane", kPlaneNames[p]},
                               {"method", method_name(e.method)},
                               {"n", e.n()},
@@ -165,6 +172,7 @@ int info(const std::string& path, bool json) {
                               {"subsample", e.subsample},
                               {"clusters", e.clusters()},
                               {"atoms", e.atoms},
+                              {"cluster_means", means},
                               {"tau", sp.params.tau},
                               {"k", sp.params.k},
                               {"t", sp.params.t},

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// CEOB decode, the paper's Eq. 4: H(xi1, xi2) = sum_j s_j U(xi1, r_j) V(xi2, c_j) with the
-// exemplar pair of the HRDF's cluster. The U and V rows are texture rows filtered linearly
+// CEOB decode, the paper's Eq. 4: H(xi1, xi2) = mu(xi1, xi2) + sum_j s_j U(xi1, r_j) V(xi2, c_j)
+// with the exemplar pair and the mean of the HRDF's cluster (the mean is zero where the codec
+// kept none; docs/codecs.md, "Cluster means"). The U and V rows are texture rows filtered linearly
 // along the direction axis, so interpolating between cells (bilinear in the HRDF) costs
 // nothing more than the nearest cell (DESIGN.md, "Insights"). GLSL twin of
 // runtime/src/decode/ceob_decode.cpp.
@@ -14,16 +15,21 @@
 float slf_decode_ceob(int p, uint i, vec2 cell) {
   ivec4 shape = slf_shape[p];
   uvec2 info = slf_info(p, i);
-  float layer = float((info.x & 0xFFFFu) * uint(shape.w) + (info.x >> 16u));
+  uint cluster = info.x & 0xFFFFu;
+  float layer = float(cluster * uint(shape.w) + (info.x >> 16u));
   vec2 m = vec2(shape.xy);
+  // Texture A is max(m1, m2) texels wide: U in its first m1 columns, a mean in its first m2
+  // (gpu_object.cpp).
+  float width = max(m.x, m.y);
   float y_u = cell.x / m.x, y_v = cell.y / m.y;
-  float sum = 0.0;
+  float mean_layer = float(uint(slf_counts[p].w) * uint(shape.w) + cluster);
+  float sum = slf_dict_a(p, vec3(cell.y / width, y_u, mean_layer)).r;
   uint count = slf_count(p, info.y);
   for (uint j = 0u; j < count; ++j) {
     uint index;
     float s = slf_coefficient_word(p, j, i, index).x;
     float r = float(index >> SLF_CEOB_ROW_SHIFT), c = float(index & uint(SLF_CEOB_COL_MASK));
-    float u = slf_dict_a(p, vec3((r + 0.5) / m.x, y_u, layer)).r;
+    float u = slf_dict_a(p, vec3((r + 0.5) / width, y_u, layer)).r;
     float v = slf_dict_b(p, vec3((c + 0.5) / m.y, y_v, layer)).r;
     sum += s * u * v;
   }

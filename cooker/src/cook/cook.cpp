@@ -105,6 +105,7 @@ ObjectEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o,
     if (method == Method::ceob) {
       c.train_fraction = o.train_fraction;
       c.anneal = !s.ceob_preview;
+      c.cluster_means = s.cluster_means;
     }
     p.planes[plane].subsample_2x = plane > 0 && o.chroma_subsample;
   }

@@ -205,6 +205,7 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
   if (auto v = r.integer<int>("spp")) s.bake.incident_samples = *v;
   if (auto v = r.integer<int>("lod_levels")) s.lod_levels = *v;
   if (auto v = r.boolean("chroma_subsample")) s.chroma_subsample = *v;
+  if (auto v = r.boolean("cluster_means")) s.cluster_means = *v;
   if (auto v = r.string("placement")) {
     if (*v == "auto") s.placement.mode = PlacementMode::automatic;
     else if (*v == "texel") s.placement.mode = PlacementMode::texel;
@@ -286,6 +287,7 @@ std::string cook_config_json(const CookSettings& s, const fs::path& config_dir, 
   doc["spp"] = s.bake.incident_samples;
   doc["lod_levels"] = s.lod_levels;
   doc["chroma_subsample"] = s.chroma_subsample;
+  doc["cluster_means"] = s.cluster_means;
   doc["placement"] = s.placement.mode == PlacementMode::texel    ? "texel"
                      : s.placement.mode == PlacementMode::vertex ? "vertex"
                                                                  : "auto";

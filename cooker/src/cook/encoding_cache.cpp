@@ -37,7 +37,8 @@ RawSlfCacheKey encoding_cache_key(const RawSlfCacheKey& raw, const ObjectEncodeP
   for (const PlaneParams& p : params.planes) {
     const CodecParams& c = p.codec;
     k.u64(c.k), k.u64(c.t), k.f64(c.epsilon), k.f64(c.peak), k.f64(c.train_fraction), k.f64(c.membership_tolerance),
-        k.u64(c.ksvd_iterations), k.u64(c.storage_fp16 ? 1 : 0), k.u64(p.subsample_2x ? 1 : 0), k.u64(c.anneal ? 1 : 0);
+        k.u64(c.ksvd_iterations), k.u64(c.storage_fp16 ? 1 : 0), k.u64(p.subsample_2x ? 1 : 0), k.u64(c.anneal ? 1 : 0),
+        k.u64(c.cluster_means ? 1 : 0);
   }
   k.u64(params.options.seed);
   k.u64(params.options.round_to_fp16 ? 1 : 0);

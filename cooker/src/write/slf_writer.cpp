@@ -107,8 +107,14 @@ PlaneSections encode_plane_sections(const SlfPlane& sp, const std::string& where
     s.exemplars = packed(n, s.layout.exemplar_bits, [&](std::size_t i) { return std::uint32_t{e.exemplar_of[i]}; });
   if (s.layout.has_counts)
     s.counts = packed(n, s.layout.count_bits, [&](std::size_t i) { return counts[i]; });
-  s.dictionary.resize(e.dictionary.size() * 2);
-  for (std::size_t j = 0; j < e.dictionary.size(); ++j) put(s.dictionary, 2 * j, half_of(e.dictionary[j], where, "dictionary value", j));
+  // A CEOB plane whose means are all zero stores none (format::kPlaneClusterMeans).
+  const std::uint64_t per_cluster = s.layout.dictionary_floats, gap = s.layout.stored_mean_gap;
+  s.dictionary.resize(static_cast<std::size_t>(s.layout.dictionary));
+  for (std::size_t c = 0, out = 0; c < e.clusters(); ++c)
+    for (std::uint64_t f = gap; f < per_cluster; ++f, ++out) {
+      const std::size_t j = static_cast<std::size_t>(c * per_cluster + f);
+      put(s.dictionary, 2 * out, half_of(e.dictionary[j], where, "dictionary value", j));
+    }
   s.values.resize(order.size() * 2);
   for (std::size_t j = 0; j < order.size(); ++j)
     put(s.values, 2 * j, half_of(e.coefficients[order[j]].value, where, "coefficient", order[j]));

@@ -23,22 +23,37 @@ void prepare_dictionary(const EncodedPlane& e, PreparedPlane& out) {
   const std::size_t m = e.hrdf_size(), clusters = e.clusters(), k = e.atoms;
   switch (e.method) {
   case Method::ceob: {
-    // A: U of every cluster x exemplar, width m1 (column r), height m1 (row xi1); B: V at m2.
-    out.a_width = out.a_height = m1;
+    // A: U of every cluster x exemplar (layer c k + a, texel (x = r, y = xi1)), then the mean of
+    // every cluster (layer clusters k + c, texel (x = xi2, y = xi1)); width max(m1, m2), height
+    // m1. B: V at m2 (layer c k + a, texel (x = c, y = xi2)). The shader samples U's columns at
+    // texel centres, so U's padding columns (m2 > m1) are never read; a mean's padding columns
+    // (m1 > m2) repeat its last column, so that filtering into them is the clamp to edge that
+    // the unpadded textures get (ceob.glsl).
+    const std::size_t width = static_cast<std::size_t>(std::max(m1, m2)), height = static_cast<std::size_t>(m1);
+    out.a_width = static_cast<int>(width);
+    out.a_height = m1;
     out.b_width = out.b_height = m2;
-    out.a_layers = out.b_layers = static_cast<int>(clusters * k);
-    out.dict_a.resize(static_cast<std::size_t>(m1) * m1 * clusters * k);
+    out.a_layers = static_cast<int>(clusters * k + clusters);
+    out.b_layers = static_cast<int>(clusters * k);
+    out.dict_a.assign(width * height * (clusters * k + clusters), half(0.0f));
     out.dict_b.resize(static_cast<std::size_t>(m2) * m2 * clusters * k);
     const std::size_t pair = static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2;
-    for (std::size_t c = 0; c < clusters; ++c)
+    for (std::size_t c = 0; c < clusters; ++c) {
+      const float* mean = e.cluster_dictionary(c);
       for (std::size_t a = 0; a < k; ++a) {
-        const float* base = e.cluster_dictionary(c) + a * pair;
+        const float* base = mean + m + a * pair;
         const std::size_t layer = c * k + a;
-        for (std::size_t j = 0; j < static_cast<std::size_t>(m1) * m1; ++j)
-          out.dict_a[layer * m1 * m1 + j] = half(base[j]); // row-major U(xi1, r): texel (x = r, y = xi1)
+        for (std::size_t row = 0; row < height; ++row)
+          for (std::size_t r = 0; r < static_cast<std::size_t>(m1); ++r) // row-major U(xi1, r)
+            out.dict_a[(layer * height + row) * width + r] = half(base[row * m1 + r]);
         for (std::size_t j = 0; j < static_cast<std::size_t>(m2) * m2; ++j)
           out.dict_b[layer * m2 * m2 + j] = half(base[static_cast<std::size_t>(m1) * m1 + j]);
       }
+      const std::size_t layer = clusters * k + c;
+      for (std::size_t row = 0; row < height; ++row)
+        for (std::size_t x = 0; x < width; ++x) // row-major mu(xi1, xi2)
+          out.dict_a[(layer * height + row) * width + x] = half(mean[row * m2 + std::min<std::size_t>(x, m2 - 1)]);
+    }
     break;
   }
   case Method::cpca:

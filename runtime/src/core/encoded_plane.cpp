@@ -16,6 +16,18 @@ std::size_t dictionary_size(Method method, int m1, int m2, std::uint32_t atoms) 
   return method_traits(method).dictionary_floats(m1, m2, atoms);
 }
 
+bool has_cluster_means(const EncodedPlane& p) {
+  if (p.method != Method::ceob) return false;
+  const std::size_t m = p.hrdf_size();
+  for (std::size_t c = 0; c < p.clusters(); ++c) {
+    const std::uint64_t begin = p.dictionary_offset[c];
+    if (begin + m > p.dictionary.size()) return false; // not a valid plane: validate() says why
+    for (std::size_t j = 0; j < m; ++j)
+      if (p.dictionary[begin + j] != 0.0f) return true;
+  }
+  return false;
+}
+
 std::string validate(const EncodedPlane& p) {
   if (static_cast<int>(p.method) >= kMethodCount) return fmt::format("unknown method {}", static_cast<int>(p.method));
   if (p.m1 <= 0 || p.m2 <= 0 || p.m1 > 4096 || p.m2 > 4096)

@@ -11,7 +11,8 @@ namespace slf {
 namespace {
 
 std::size_t ceob_floats(int m1, int m2, std::uint32_t atoms) {
-  return atoms * (static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2); // k pairs (U, V)
+  const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
+  return m + atoms * (static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2); // the mean, then k pairs (U, V)
 }
 std::size_t cpca_floats(int m1, int m2, std::uint32_t atoms) {
   const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);

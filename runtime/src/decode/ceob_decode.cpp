@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// CEOB reference decoder. based on: Miandji et al. 2013, Eq. 4: one element of H = U S V^T is
-// a sum over the T_i non-zeros of S of U(xi1, r) * s * V(xi2, c).
+// CEOB reference decoder. based on: Miandji et al. 2013, Eq. 4: one element of H = mu + U S V^T
+// is the cluster mean's (zero where the codec kept none, encoded_plane.h) plus a sum over the
+// T_i non-zeros of S of U(xi1, r) * s * V(xi2, c).
+#include <algorithm>
 #include <cstddef>
 
 #include "method_decoders.h"
@@ -9,14 +11,16 @@ namespace slf::detail {
 namespace {
 
 struct ExemplarView {
-  const float* u; // m1 x m1 row-major
-  const float* v; // m2 x m2 row-major
+  const float* mean; // m1 x m2 row-major: the cluster's
+  const float* u;    // m1 x m1 row-major
+  const float* v;    // m2 x m2 row-major
 };
 
 ExemplarView exemplar(const EncodedPlane& p, std::size_t i) {
   const std::size_t pair = static_cast<std::size_t>(p.m1) * p.m1 + static_cast<std::size_t>(p.m2) * p.m2;
-  const float* base = p.cluster_dictionary(p.cluster_of[i]) + pair * p.exemplar_of[i];
-  return {base, base + static_cast<std::size_t>(p.m1) * p.m1};
+  const float* mean = p.cluster_dictionary(p.cluster_of[i]);
+  const float* base = mean + p.hrdf_size() + pair * p.exemplar_of[i];
+  return {mean, base, base + static_cast<std::size_t>(p.m1) * p.m1};
 }
 
 } // namespace
@@ -25,7 +29,7 @@ float ceob_decode_sample(const EncodedPlane& p, std::size_t i, int xi1, int xi2)
   const ExemplarView e = exemplar(p, i);
   const float* urow = e.u + static_cast<std::size_t>(xi1) * p.m1;
   const float* vrow = e.v + static_cast<std::size_t>(xi2) * p.m2;
-  float sum = 0.0f;
+  float sum = e.mean[static_cast<std::size_t>(xi1) * p.m2 + static_cast<std::size_t>(xi2)];
   for (std::uint64_t j = p.coefficient_offset[i]; j < p.coefficient_offset[i + 1]; ++j) {
     const Coefficient& c = p.coefficients[j];
     sum += urow[ceob_row(c.index)] * c.value * vrow[ceob_col(c.index)];
@@ -35,7 +39,7 @@ float ceob_decode_sample(const EncodedPlane& p, std::size_t i, int xi1, int xi2)
 
 void ceob_decode_hrdf(const EncodedPlane& p, std::size_t i, std::span<float> out) {
   const ExemplarView e = exemplar(p, i);
-  for (float& x : out) x = 0.0f;
+  std::copy_n(e.mean, p.hrdf_size(), out.begin());
   // Each non-zero s at (r, c) adds s * U(:, r) V(:, c)^T: a rank-one outer product.
   for (std::uint64_t j = p.coefficient_offset[i]; j < p.coefficient_offset[i + 1]; ++j) {
     const Coefficient& c = p.coefficients[j];

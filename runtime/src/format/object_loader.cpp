@@ -153,6 +153,9 @@ private:
     if (p.method >= kMethodCount) return bad(plane_field::method, fmt::format("unknown method {}", p.method));
     if (p.subsample != 1 && p.subsample != 2) return bad(plane_field::subsample, fmt::format("subsample {} is not 1 or 2", p.subsample));
     if ((p.flags & ~kPlaneKnownFlags) != 0) return bad(plane_field::flags, fmt::format("unknown flags {:#x}", p.flags));
+    if ((p.flags & kPlaneClusterMeans) != 0 && p.method != static_cast<std::uint8_t>(Method::ceob))
+      return bad(plane_field::flags, fmt::format("the cluster-means flag on a {} plane (CEOB only)",
+                                                 method_traits(static_cast<Method>(p.method)).display_name));
     if (p.reserved != 0) return bad(plane_field::reserved, "reserved field is not 0");
     if (p.m1 == 0 || p.m2 == 0 || p.m1 > 4096 || p.m2 > 4096)
       return bad(plane_field::m1, fmt::format("angular resolution {}x{} out of range 1..4096", p.m1, p.m2));
@@ -291,9 +294,12 @@ private:
     for (std::size_t i = 0; i < n; ++i) e.cluster_of[i] = unpack_bits(map.value().bytes, i, l.cluster_bits);
     e.dictionary_offset.resize(std::size_t{p.clusters} + 1);
     for (std::size_t c = 0; c <= p.clusters; ++c) e.dictionary_offset[c] = c * l.dictionary_floats;
-    e.dictionary.resize(static_cast<std::size_t>(l.dictionary / 2));
-    for (std::size_t j = 0; j < e.dictionary.size(); ++j)
-      e.dictionary[j] = half_value(get<std::uint16_t>(dict.value().bytes, 2 * j));
+    // A CEOB plane stored without its means gets them back as zeros (kPlaneClusterMeans).
+    e.dictionary.assign(static_cast<std::size_t>(l.dictionary_floats * p.clusters), 0.0f);
+    const std::uint64_t stored = l.dictionary_floats - l.stored_mean_gap;
+    for (std::size_t c = 0, j = 0; c < p.clusters; ++c)
+      for (std::uint64_t f = 0; f < stored; ++f, ++j)
+        e.dictionary[c * l.dictionary_floats + l.stored_mean_gap + f] = half_value(get<std::uint16_t>(dict.value().bytes, 2 * j));
     if (l.has_exemplars) {
       auto ex = sized(SectionType::exemplars, plane, l.exemplars);
       if (!ex) return ex.error();

@@ -264,6 +264,7 @@ std::optional<PlaneLayout> plane_layout(const PlaneInfo& p) {
   if (!l.has_indices) l.index_bits = 0;
   // dictionary_size: at most 2^32 * 2 * 4096^2 floats, which fits 64 bits.
   l.dictionary_floats = dictionary_size(method, p.m1, p.m2, p.atoms);
+  if (method == Method::ceob && (p.flags & kPlaneClusterMeans) == 0) l.stored_mean_gap = std::uint64_t{p.m1} * p.m2;
 
   std::uint64_t v = 0;
   if (__builtin_add_overflow(std::uint64_t{p.layers}, 1u, &v) || __builtin_mul_overflow(v, 8u, &l.lod_table))
@@ -277,7 +278,7 @@ std::optional<PlaneLayout> plane_layout(const PlaneInfo& p) {
   l.exemplars = *ex;
   l.counts = *ct;
   l.indices = *ix;
-  if (__builtin_mul_overflow(l.dictionary_floats, std::uint64_t{p.clusters}, &v) ||
+  if (__builtin_mul_overflow(l.dictionary_floats - l.stored_mean_gap, std::uint64_t{p.clusters}, &v) ||
       __builtin_mul_overflow(v, 2u, &l.dictionary))
     return std::nullopt;
   if (__builtin_mul_overflow(p.coefficient_total, 2u, &l.values)) return std::nullopt;
@@ -304,7 +305,8 @@ std::optional<PlaneInfo> plane_shape(const EncodedPlane& e) {
   PlaneInfo info;
   info.method = static_cast<std::uint8_t>(e.method);
   info.subsample = static_cast<std::uint8_t>(e.subsample);
-  info.flags = static_cast<std::uint8_t>((uniform ? kPlaneUniformCounts : 0) | (implicit ? kPlaneImplicitIndices : 0));
+  info.flags = static_cast<std::uint8_t>((uniform ? kPlaneUniformCounts : 0) | (implicit ? kPlaneImplicitIndices : 0) |
+                                         (has_cluster_means(e) ? kPlaneClusterMeans : 0));
   info.m1 = static_cast<std::uint16_t>(e.m1);
   info.m2 = static_cast<std::uint16_t>(e.m2);
   info.atoms = e.atoms;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Cooker side of the golden bytes: the writer must still produce exactly the frozen files of
-// the current version (golden_slf.h, format 1.1). To regenerate after an intended format
+// the current version (golden_slf.h, format 1.2). To regenerate after an intended format
 // change (a new version), first keep the previous bytes for the reader's compatibility tests
-// (as golden_slf_1_0.h keeps 1.0's), then run
+// (as golden_slf_1_0.h and golden_slf_1_1.h keep 1.0's and 1.1's), then run
 //   SLF_GOLDEN_OUT=tests/runtime/format/golden_slf.h (then, on the same line)
 //     build/tests/slf_cooker_tests --gtest_also_run_disabled_tests --gtest_filter=SlfGolden.DISABLED_Regenerate
 #include <cstdio>
@@ -39,9 +39,11 @@ TEST(SlfGolden, DISABLED_Regenerate) {
   const auto plain = serialize_slf(tiny_asset(), {.compression = SectionCompression::none});
   const auto zstd = serialize_slf(tiny_asset(), {.compression = SectionCompression::zstd});
   std::ofstream f(out);
-  f << "// Golden bytes of the tiny asset (slf_test_util.h: tiny_asset(), with its sample lookup),\n"
+  f << "// SPDX-License-Identifier: Apache-2.0\n"
+       "// Golden bytes of the tiny asset (slf_test_util.h: tiny_asset(), with its sample lookup),\n"
        "// written by SlfGolden.DISABLED_Regenerate (slf_golden_writer_test.cpp). Never edit by hand:\n"
-       << fmt::format("// these freeze format version {}.{} (golden_slf_1_0.h keeps 1.0's). kGoldenSlf stores every\n",
+       << fmt::format("// these freeze format version {}.{} (golden_slf_1_0.h and golden_slf_1_1.h keep the earlier\n"
+                      "// versions'). kGoldenSlf stores every\n",
                       format::kMajorVersion, format::kMinorVersion)
     << "// section uncompressed (so that fixtures can patch records in place); kGoldenSlfZstd forces\n"
        "// zstd on every non-empty section, and its bytes are those of libzstd kGoldenZstdVersion\n"

@@ -12,8 +12,8 @@
 namespace slf {
 namespace {
 
-// A hand-made CEOB plane: one cluster, k = 2 exemplar pairs, 4x2 HRDFs. Exemplar 0 is the
-// identity pair, so H = S; exemplar 1 swaps rows of U.
+// A hand-made CEOB plane: one cluster (its mean zero), k = 2 exemplar pairs, 4x2 HRDFs.
+// Exemplar 0 is the identity pair, so H = S; exemplar 1 swaps rows of U.
 EncodedPlane tiny_ceob() {
   EncodedPlane p;
   p.method = Method::ceob;
@@ -21,6 +21,7 @@ EncodedPlane tiny_ceob() {
   p.m2 = 2;
   p.atoms = 2;
   p.cluster_of = {0, 0};
+  p.dictionary.assign(8, 0.0f); // the cluster mean
   for (int a = 0; a < 2; ++a) {
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) p.dictionary.push_back(a == 0 ? (r == c ? 1.0f : 0.0f) : (r == 3 - c ? 1.0f : 0.0f));
@@ -44,6 +45,22 @@ TEST(EncodedPlane, ValidHandMadePlaneDecodes) {
   // HRDF 1: U(xi1, r) = 1 where r = 3 - xi1, so S(0,0) lands at row 3.
   EXPECT_FLOAT_EQ(decode_sample(p, 1, 3, 0), 2.0f);
   EXPECT_FLOAT_EQ(decode_sample(p, 1, 0, 0), 0.0f);
+}
+
+// H = mu + U S V^T: the cluster mean adds to every HRDF of its cluster, value by value.
+TEST(EncodedPlane, TheClusterMeanAddsToEveryHrdf) {
+  EncodedPlane p = tiny_ceob();
+  for (int j = 0; j < 8; ++j) p.dictionary[static_cast<std::size_t>(j)] = 0.25f * static_cast<float>(j + 1);
+  ASSERT_EQ(validate(p), "");
+  EXPECT_TRUE(has_cluster_means(p));
+  EXPECT_FALSE(has_cluster_means(tiny_ceob()));
+  EXPECT_FLOAT_EQ(decode_sample(p, 0, 1, 0), 3.0f + 0.25f * 3); // mu(1, 0) is value 2
+  EXPECT_FLOAT_EQ(decode_sample(p, 0, 0, 0), 0.25f);
+  EXPECT_FLOAT_EQ(decode_sample(p, 1, 3, 0), 2.0f + 0.25f * 7);
+  std::vector<float> full(p.hrdf_size());
+  decode_hrdf(p, 1, full);
+  for (int a = 0; a < p.m1; ++a)
+    for (int b = 0; b < p.m2; ++b) EXPECT_FLOAT_EQ(full[static_cast<std::size_t>(a * p.m2 + b)], decode_sample(p, 1, a, b));
 }
 
 TEST(EncodedPlane, SampleDecoderEqualsHrdfDecoder) {
@@ -128,7 +145,7 @@ TEST(EncodedPlane, ValidateCapsShBasisFunctions) {
 }
 
 TEST(EncodedPlane, DictionarySizes) {
-  EXPECT_EQ(dictionary_size(Method::ceob, 32, 16, 16), 16u * (32 * 32 + 16 * 16));
+  EXPECT_EQ(dictionary_size(Method::ceob, 32, 16, 16), 512u + 16u * (32 * 32 + 16 * 16)); // the mean, then 16 pairs
   EXPECT_EQ(dictionary_size(Method::cpca, 32, 16, 8), 512u * 9);
   EXPECT_EQ(dictionary_size(Method::ksvd, 32, 16, 64), 512u * 64);
   EXPECT_EQ(dictionary_size(Method::sh, 32, 16, 16), 0u);

@@ -39,7 +39,7 @@ TEST(MethodTable, RowsMatchThePaperAndTheFormat) {
   EXPECT_FALSE(method_traits(Method::sh).clustered);
   EXPECT_EQ(method_traits(Method::sh).max_atoms, 256u); // bands 0..15
   // Dictionary sizes (encoded_plane.h): CEOB k (m1^2 + m2^2), CPCA m (k + 1), K-SVD m k, SH 0.
-  EXPECT_EQ(dictionary_size(Method::ceob, 32, 16, 4), 4u * (32 * 32 + 16 * 16));
+  EXPECT_EQ(dictionary_size(Method::ceob, 32, 16, 4), 512u + 4u * (32 * 32 + 16 * 16));
   EXPECT_EQ(dictionary_size(Method::cpca, 32, 16, 4), 512u * 5);
   EXPECT_EQ(dictionary_size(Method::ksvd, 32, 16, 4), 512u * 4);
   EXPECT_EQ(dictionary_size(Method::sh, 32, 16, 4), 0u);

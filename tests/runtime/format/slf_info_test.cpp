@@ -140,16 +140,16 @@ truncated-header.slf: invalid (1 problem)
       /* SLF003 */ R"(SLF003 bad-magic.slf: header at byte 0: not an .slf file (bad magic)
 bad-magic.slf: invalid (1 problem)
 )",
-      /* SLF004 */ R"(SLF004 unsupported-version.slf: header at byte 8: format version 2.1, this reader reads major version 1
+      /* SLF004 */ R"(SLF004 unsupported-version.slf: header at byte 8: format version 2.2, this reader reads major version 1
 unsupported-version.slf: invalid (1 problem)
 )",
-      /* SLF005 */ R"(SLF005 bad-header-size.slf: header at byte 12: header size 72 (a multiple of 16, at least 64, within the 1896-byte file)
+      /* SLF005 */ R"(SLF005 bad-header-size.slf: header at byte 12: header size 72 (a multiple of 16, at least 64, within the 1928-byte file)
 bad-header-size.slf: invalid (1 problem)
 )",
-      /* SLF006 */ R"(SLF006 table-out-of-bounds.slf: header at byte 40: section table of 1000 entries ends at byte 48064, past the end of the 1896-byte file
+      /* SLF006 */ R"(SLF006 table-out-of-bounds.slf: header at byte 40: section table of 1000 entries ends at byte 48064, past the end of the 1928-byte file
 table-out-of-bounds.slf: invalid (1 problem)
 )",
-      /* SLF007 */ R"(SLF007 header-checksum.slf: header at byte 56: header checksum mismatch (stored 0xc93da7b5f6f04bc7, computed 0x820253339fec13f7)
+      /* SLF007 */ R"(SLF007 header-checksum.slf: header at byte 56: header checksum mismatch (stored 0x5f74adde0210bc32, computed 0x38f12af1690cc7e7)
 header-checksum.slf: invalid (1 problem)
 )",
       /* SLF008 */ R"(SLF008 header-reserved.slf: header at byte 48: reserved field is 0x1, must be 0
@@ -158,7 +158,7 @@ header-reserved.slf: invalid (1 problem)
       /* SLF009 */ R"(SLF009 unknown-required-feature.slf: header at byte 16: unknown required feature bits 0x20
 unknown-required-feature.slf: invalid (1 problem)
 )",
-      /* SLF010 */ R"(SLF010 file-size-mismatch.slf: header at byte 32: header says 1896 bytes, the file has 1912
+      /* SLF010 */ R"(SLF010 file-size-mismatch.slf: header at byte 32: header says 1928 bytes, the file has 1944
 file-size-mismatch.slf: invalid (1 problem)
 )",
       /* SLF011 */ R"(SLF011 section-reserved.slf: section table entry 2 at byte 172: reserved field is not 0
@@ -170,7 +170,7 @@ bad-compression.slf: invalid (1 problem)
       /* SLF013 */ R"(SLF013 section-misaligned.slf: section table entry 2 at byte 176: offset 1224 is not a multiple of 16
 section-misaligned.slf: invalid (1 problem)
 )",
-      /* SLF014 */ R"(SLF014 section-out-of-bounds.slf: section table entry 19 at byte 992: bytes [5952, 5952+40) extend past the end of the 1896-byte file
+      /* SLF014 */ R"(SLF014 section-out-of-bounds.slf: section table entry 19 at byte 992: bytes [5984, 5984+40) extend past the end of the 1928-byte file
 section-out-of-bounds.slf: invalid (1 problem)
 )",
       /* SLF015 */ R"(SLF015 section-overlap.slf: section table entry 3 at byte 224: starts at byte 1216, before the end of section 2 at byte 1248
@@ -185,13 +185,13 @@ bad-section-id.slf: invalid (1 problem)
       /* SLF018 */ R"(SLF018 duplicate-section.slf: section table entry 4 at byte 256: same type, object and plane as section 2
 duplicate-section.slf: invalid (1 problem)
 )",
-      /* SLF019 */ R"(SLF019 section-checksum.slf: section 12 (object 0 plane Y coefficient values) at byte 1744: checksum mismatch (stored 0x009282eb1546a32f, computed 0x3820d47bb868e1e3)
+      /* SLF019 */ R"(SLF019 section-checksum.slf: section 12 (object 0 plane Y coefficient values) at byte 1776: checksum mismatch (stored 0x009282eb1546a32f, computed 0x3820d47bb868e1e3)
 section-checksum.slf: invalid (1 problem)
 )",
       /* SLF020 */ R"(SLF020 section-too-large.slf: section 11 (object 0 plane Y dictionary) at byte 1440: declares 1099511627776 uncompressed bytes, over the reader's limit of 1073741824
 section-too-large.slf: invalid (1 problem)
 )",
-      /* SLF021 */ R"(SLF021 decompression-failed.slf: section 11 (object 0 plane Y dictionary) at byte 1440: zstd frame holds 160 bytes, the section declares 100
+      /* SLF021 */ R"(SLF021 decompression-failed.slf: section 11 (object 0 plane Y dictionary) at byte 1440: zstd frame holds 192 bytes, the section declares 100
 decompression-failed.slf: invalid (1 problem)
 )",
       /* SLF022 */ R"(SLF022 missing-section.slf: object 0 plane Y at byte 64: no coefficient values section
@@ -218,7 +218,7 @@ bad-lod-table.slf: invalid (1 problem)
       /* SLF029 */ R"(SLF029 invalid-plane.slf: section 1 (object 0 plane Y plane info) at byte 1120: plane Y: HRDF 0: coefficient 0 is not finite
 invalid-plane.slf: invalid (1 problem)
 )",
-      /* SLF030 */ R"(SLF030 limit-exceeded.slf: object 0 at byte 1120: decoding needs about 24189255812252 bytes, over the reader's limit of 4294967296
+      /* SLF030 */ R"(SLF030 limit-exceeded.slf: object 0 at byte 1120: decoding needs about 24189255812316 bytes, over the reader's limit of 4294967296
 limit-exceeded.slf: invalid (1 problem)
 )",
       /* SLF031 */ R"(SLF031 bad-sample-lookup.slf: section 7 (object 0 sample lookup) at byte 1520: texel (0, 0) names HRDF 6, the object has 5
@@ -260,7 +260,7 @@ TEST(SlfInfo, GoldenIsValid) {
   EXPECT_EQ(v.out, "golden.slf: valid\n");
   const ToolRun i = slf_info("golden.slf");
   EXPECT_EQ(i.exit_code, 0);
-  EXPECT_NE(i.out.find("golden.slf: .slf 1.1, " + std::to_string(kGoldenSlf.size()) + " bytes, 20 sections, 1 object"),
+  EXPECT_NE(i.out.find("golden.slf: .slf 1.2, " + std::to_string(kGoldenSlf.size()) + " bytes, 20 sections, 1 object"),
             std::string::npos)
       << i.out;
   EXPECT_NE(i.out.find("object 0 'tiny': placement texel-grid 4x2 (0 vertices), UV set 1, sample lookup of 8 entries (5 with an HRDF);"),
@@ -282,11 +282,13 @@ TEST(SlfInfo, Json) {
   const ToolRun i = slf_info("golden_zstd.slf --json");
   ASSERT_EQ(i.exit_code, 0) << i.out;
   const auto j = nlohmann::json::parse(i.out);
-  EXPECT_EQ(j["header"]["version"], "1.1");
+  EXPECT_EQ(j["header"]["version"], "1.2");
   EXPECT_EQ(j["sections"].size(), 20u);
   EXPECT_EQ(j["sections"][7]["type"], "sample lookup");
   EXPECT_EQ(j["sections"][7]["plane"], nullptr);
   EXPECT_EQ(j["objects"][0]["name"], "tiny");
+  EXPECT_EQ(j["objects"][0]["planes"][0]["cluster_means"], 2); // both of Y's clusters have one
+  EXPECT_EQ(j["objects"][0]["planes"][1]["cluster_means"], 0); // CPCA: its means are its own
   EXPECT_EQ(j["objects"][0]["placement"]["lookup"]["present"], true);
   EXPECT_EQ(j["objects"][0]["placement"]["lookup"]["entries"], 8);
   EXPECT_EQ(j["objects"][0]["placement"]["lookup"]["mapped"], 5);

@@ -15,6 +15,7 @@
 
 #include "golden_slf.h"
 #include "golden_slf_1_0.h"
+#include "golden_slf_1_1.h"
 #include "slf/decode/decode.h"
 #include "slf_test_util.h"
 
@@ -71,7 +72,7 @@ TEST(SlfGoldenRead, LoadsTheSampleLookup) {
   EXPECT_EQ(r.value().objects[0].placement.lookup, std::vector<std::int32_t>(kTinyLookup.begin(), kTinyLookup.end()));
   auto file = SlfFile::from_bytes(golden(), "golden.slf");
   ASSERT_TRUE(file);
-  EXPECT_EQ(file.value().header().minor, 1);
+  EXPECT_EQ(file.value().header().minor, 2);
   const auto i = file.value().find(SectionType::sample_lookup, 0, format::kNoPlane);
   ASSERT_TRUE(i);
   EXPECT_EQ(file.value().section_label(*i), "section 7 (object 0 sample lookup)");
@@ -91,6 +92,39 @@ TEST(SlfGoldenRead, LoadsTheFrozen1_0Goldens) {
     expect_same_asset(r.value(), tiny_asset_1_0());
     EXPECT_TRUE(validate_file(file.value()).empty());
   }
+}
+
+// Format 1.1 files (CEOB planes without the cluster-means flag) still load, their means zero.
+TEST(SlfGoldenRead, LoadsTheFrozen1_1Goldens) {
+  for (const auto& bytes : {to_bytes(kGoldenSlf11), to_bytes(kGoldenSlf11Zstd)}) {
+    auto file = SlfFile::from_bytes(bytes, "golden_1_1.slf");
+    ASSERT_TRUE(file) << file.error().message();
+    EXPECT_EQ(file.value().header().minor, 1);
+    auto r = load_asset(file.value());
+    ASSERT_TRUE(r) << r.error().message();
+    expect_same_asset(r.value(), tiny_asset_1_1());
+    EXPECT_TRUE(validate_file(file.value()).empty());
+  }
+}
+
+// 1.2 stores the CEOB plane's means (the plane flag) and only where some mean is non-zero: the
+// same plane with zero means is the 1.1 layout, its dictionary section 80 floats shorter.
+TEST(SlfGoldenRead, StoresClusterMeansOnlyWhereThereAreAny) {
+  auto with = load(golden());
+  ASSERT_TRUE(with);
+  EXPECT_NE(with.value().objects[0].planes[0].encoded.dictionary, tiny_asset_1_1().objects[0].planes[0].encoded.dictionary);
+  auto file = SlfFile::from_bytes(golden(), "golden.slf");
+  ASSERT_TRUE(file);
+  const auto info = file.value().find(SectionType::plane_info, 0, 0);
+  ASSERT_TRUE(info);
+  const auto dict = file.value().find(SectionType::dictionary, 0, 0);
+  ASSERT_TRUE(dict);
+  EXPECT_EQ(file.value().sections()[*dict].size, 2u * 96);
+  auto old = SlfFile::from_bytes(to_bytes(kGoldenSlf11), "golden_1_1.slf");
+  ASSERT_TRUE(old);
+  const auto old_dict = old.value().find(SectionType::dictionary, 0, 0);
+  ASSERT_TRUE(old_dict);
+  EXPECT_EQ(old.value().sections()[*old_dict].size, 2u * 80);
 }
 
 TEST(SlfGoldenRead, DecodesLikeTheInMemoryAsset) {
@@ -146,7 +180,7 @@ TEST(SlfGoldenRead, ZstdSectionsNeedTheDecompressingAccessor) {
   EXPECT_EQ(view.error().code, id(Diag::bad_compression));
   auto data = file.value().section_data(*dict);
   ASSERT_TRUE(data) << data.error().message();
-  EXPECT_EQ(data.value().size(), 80u * 2);
+  EXPECT_EQ(data.value().size(), 96u * 2); // 2 clusters of a mean (8) and 2 pairs (2 x 20)
 }
 
 TEST(SlfReadErrors, MessagesNameTheFileTheSectionAndTheOffset) {
@@ -386,6 +420,18 @@ TEST(SlfHostile, InconsistentPlaneRecords) {
   // Cb claims explicit indices: the indices section is missing.
   EXPECT_EQ(failure(patch_plane_info(format::plane_field::flags, std::uint8_t{format::kPlaneUniformCounts}, 1)),
             id(Diag::missing_section));
+  // The cluster-means flag is CEOB's: on Cb (CPCA) it is refused, naming it.
+  const auto cb_means = patch_plane_info(format::plane_field::flags,
+                                         std::uint8_t{format::kPlaneUniformCounts | format::kPlaneImplicitIndices |
+                                                      format::kPlaneClusterMeans}, 1);
+  EXPECT_EQ(failure(cb_means), id(Diag::bad_plane_info));
+  auto cb_file = SlfFile::from_bytes(cb_means, "golden.slf");
+  ASSERT_TRUE(cb_file);
+  auto cb_load = load_asset(cb_file.value());
+  ASSERT_FALSE(cb_load);
+  EXPECT_NE(cb_load.error().message().find("cluster-means flag on a CPCA plane"), std::string::npos) << cb_load.error().message();
+  // Y without its means flag: the stored means make its dictionary section too long.
+  EXPECT_EQ(failure(patch_plane_info(format::plane_field::flags, std::uint8_t{0})), id(Diag::bad_section_size));
   // Y claims uniform counts, which its total contradicts.
   EXPECT_EQ(failure(patch_plane_info(format::plane_field::flags, std::uint8_t{format::kPlaneUniformCounts})),
             id(Diag::bad_plane_info));
@@ -489,7 +535,9 @@ TEST(SlfLookup, AReaderThatSkipsTheSectionSeesNoLookup) {
   reseal_header(bytes);
   auto r = load(bytes);
   ASSERT_TRUE(r) << r.error().message();
-  expect_same_asset(r.value(), tiny_asset_1_0());
+  SlfAsset want = tiny_asset();
+  want.objects[0].placement.lookup.clear();
+  expect_same_asset(r.value(), want);
 }
 
 } // namespace

@@ -4,6 +4,7 @@
 // checksums so that a fixture reaches the check it is meant for.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -42,8 +43,13 @@ inline SlfAsset tiny_asset() {
   y.atoms = 2;
   y.cluster_of = {0, 1, 1, 0, 1};
   y.exemplar_of = {0, 1, 0, 1, 1};
-  y.dictionary_offset = {0, 40, 80};
-  for (int j = 0; j < 80; ++j) y.dictionary.push_back(tiny_value(v++));
+  // Each cluster: its mean (8 values, format 1.2's cluster means; taken from their own run of
+  // tiny_value so that every later value is 1.1's), then 2 pairs of 16 + 4.
+  y.dictionary_offset = {0, 48, 96};
+  for (int c = 0; c < 2; ++c) {
+    for (std::size_t j = 0; j < 8; ++j) y.dictionary.push_back(tiny_value(1000 + 8 * c + j));
+    for (int j = 0; j < 40; ++j) y.dictionary.push_back(tiny_value(v++));
+  }
   const std::vector<std::size_t> counts{2, 1, 3, 0, 2};
   y.coefficient_offset = {0};
   for (std::size_t i = 0; i < counts.size(); ++i) {
@@ -92,9 +98,18 @@ inline SlfAsset tiny_asset() {
   return a;
 }
 
-// The tiny asset as format 1.0 stored it (golden_slf_1_0.h): no sample lookup.
-inline SlfAsset tiny_asset_1_0() {
+// The tiny asset as format 1.1 stored it (golden_slf_1_1.h): its CEOB plane without means.
+inline SlfAsset tiny_asset_1_1() {
   SlfAsset a = tiny_asset();
+  EncodedPlane& y = a.objects[0].planes[0].encoded;
+  for (std::size_t c = 0; c < y.clusters(); ++c)
+    std::fill_n(y.dictionary.begin() + static_cast<std::ptrdiff_t>(y.dictionary_offset[c]), y.hrdf_size(), 0.0f);
+  return a;
+}
+
+// The tiny asset as format 1.0 stored it (golden_slf_1_0.h): no means, no sample lookup.
+inline SlfAsset tiny_asset_1_0() {
+  SlfAsset a = tiny_asset_1_1();
   a.objects[0].placement.lookup.clear();
   return a;
 }

@@ -6,8 +6,10 @@
 // them — within the tolerance stated per method.
 #include <cmath>
 #include <random>
+#include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
@@ -143,6 +145,18 @@ TEST_P(GpuDecode, CellCentresMatchTheReferenceDecoder) {
     }
 }
 
+// GPU decodes of `samples` between cell centres against the bilinear reference: GPUs filter
+// with reduced precision (8-bit weights on many), hence the tolerance of 2e-3 of the largest.
+void expect_filtered_decode(const GpuObject& gpu, const std::vector<Sample>& samples, const std::vector<float>& expected) {
+  MaterialLibrary lib;
+  const std::vector<float> got = gpu_decode(lib, gpu, samples);
+  ASSERT_EQ(got.size(), expected.size());
+  const double tolerance = 2e-3 * largest(expected);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < got.size(); ++k) worst = std::max(worst, static_cast<double>(std::abs(got[k] - expected[k])));
+  EXPECT_LE(worst, tolerance) << "largest |GPU - CPU| over " << got.size() << " samples";
+}
+
 // Between cell centres: the textures' linear filtering is the bilinear reference (the CEOB
 // factors interpolate separably, which is bilinear in the HRDF). GPUs filter with reduced
 // weight precision (8 fractional bits on common hardware), hence 2e-3 of the largest value.
@@ -163,13 +177,7 @@ TEST_P(GpuDecode, BetweenCellsMatchesTheBilinearReference) {
     samples.push_back({i, 0, square});
     expected.push_back(cpu_decode(e, i, square));
   }
-  MaterialLibrary lib;
-  const std::vector<float> got = gpu_decode(lib, gpu.value(), samples);
-  ASSERT_EQ(got.size(), expected.size());
-  const double tolerance = 2e-3 * largest(expected);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < got.size(); ++k) worst = std::max(worst, static_cast<double>(std::abs(got[k] - expected[k])));
-  EXPECT_LE(worst, tolerance) << "largest |GPU - CPU| over " << got.size() << " samples";
+  expect_filtered_decode(gpu.value(), samples, expected);
 }
 
 // LOD level l decodes exactly the first ceil(t / 2^l) coefficients: the reference decoder on
@@ -249,6 +257,54 @@ TEST(GpuDecodeRandom, RandomCeobPlanesMatch) {
   const std::vector<float> got = gpu_decode(lib, gpu.value(), samples);
   ASSERT_EQ(got.size(), expected.size());
   for (std::size_t k = 0; k < got.size(); ++k) ASSERT_NEAR(got[k], expected[k], 2e-5 * 8) << "sample " << k;
+}
+
+// CEOB cluster means between cell centres, for both shapes of texture A (gpu_object.cpp): m1 >
+// m2, where a mean's padding columns must filter as a clamp to edge, and m2 > m1, where U's
+// columns are padded. Random fp16 means and pairs, random points of the square: the bilinear
+// reference, to the filtering precision the lobe test allows.
+TEST(GpuDecodeRandom, CeobClusterMeansFilterLikeTheReference) {
+  SLF_REQUIRE_GL();
+  for (const auto [m1, m2] : {std::pair{8, 4}, std::pair{4, 8}}) {
+    SCOPED_TRACE(fmt::format("{}x{}", m1, m2));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), square(0.0f, 1.0f);
+    const auto h = [&] { return glm::unpackHalf1x16(glm::packHalf1x16(u(rng))); };
+    EncodedPlane e;
+    e.method = Method::ceob;
+    e.m1 = m1;
+    e.m2 = m2;
+    e.atoms = 2;
+    const std::size_t clusters = 3, n = 12;
+    const std::size_t dict = dictionary_size(Method::ceob, m1, m2, e.atoms);
+    for (std::size_t c = 0; c <= clusters; ++c) e.dictionary_offset.push_back(c * dict);
+    for (std::size_t j = 0; j < clusters * dict; ++j) e.dictionary.push_back(h());
+    e.coefficient_offset.push_back(0);
+    for (std::size_t i = 0; i < n; ++i) {
+      e.cluster_of.push_back(static_cast<std::uint32_t>(i % clusters));
+      e.exemplar_of.push_back(static_cast<std::uint16_t>(i % e.atoms));
+      for (std::size_t j = 0; j < i % 3; ++j) // HRDFs 0, 3, ... are their mean alone
+        e.coefficients.push_back({ceob_index(static_cast<std::uint32_t>(rng() % m1), static_cast<std::uint32_t>(rng() % m2)), h()});
+      e.coefficient_offset.push_back(e.coefficients.size());
+    }
+    ASSERT_EQ(validate(e), "");
+    ASSERT_TRUE(has_cluster_means(e));
+    auto prepared = prepare_object(object_of(e));
+    ASSERT_TRUE(prepared) << prepared.error();
+    auto gpu = GpuObject::create(prepared.value(), true);
+    ASSERT_TRUE(gpu) << gpu.error();
+    std::vector<Sample> samples;
+    std::vector<float> expected;
+    for (int k = 0; k < 2000; ++k) {
+      const auto i = static_cast<std::uint32_t>(k % n);
+      // A tenth of the points on the square's edges, where filtering leaves the stored columns.
+      glm::vec2 at(square(rng), square(rng));
+      if (k % 10 == 0) at.y = k % 20 == 0 ? 0.0f : 1.0f;
+      samples.push_back({i, 0, at});
+      expected.push_back(cpu_decode(e, i, at));
+    }
+    expect_filtered_decode(gpu.value(), samples, expected);
+  }
 }
 
 // The GPU layout's limits are errors naming the object and plane, not crashes.

@@ -24,6 +24,7 @@
 
 #include "slf/cook/cluster/kmeans.h"
 #include "slf/cook/common/random.h"
+#include "slf/format/slf_format.h"
 
 namespace slf::cook {
 namespace {
@@ -259,10 +260,10 @@ struct Trainer {
   }
 };
 
-// The stored layout: each pair as sqrt(m1) U then sqrt(m2) V (codec.h, "storage scale"), so
-// that a coefficient is S / sqrt(m1 m2), in radiance units.
-std::vector<float> pack_dictionary(const std::vector<Exemplar>& ex) {
-  std::vector<float> out;
+// The stored layout: the cluster mean, then each pair as sqrt(m1) U then sqrt(m2) V (codec.h,
+// "storage scale"), so that a coefficient is S / sqrt(m1 m2), in radiance units.
+std::vector<float> pack_dictionary(std::span<const float> mean, const std::vector<Exemplar>& ex) {
+  std::vector<float> out(mean.begin(), mean.end());
   for (const Exemplar& e : ex) {
     for (const Matrix* m : {&e.u, &e.v}) {
       const double scale = std::sqrt(static_cast<double>(m->rows()));
@@ -285,15 +286,25 @@ struct ExemplarFit {
 
 // What encoding one HRDF needs, computed once for all its exemplar fits.
 struct HrdfTarget {
-  Eigen::Map<const RowMatrixF> h;
-  double total = 0.0;  // ||H||^2
+  RowMatrixF h;        // the HRDF less its cluster's mean: what the exemplar pair encodes
+  double total = 0.0;  // ||H - mu||^2
   double budget = 0.0; // epsilon's squared-error budget: m (epsilon peak)^2
 };
 
-HrdfTarget target_of(std::span<const float> hrdf, const CodecParams& p, int m1, int m2) {
-  const Eigen::Map<const RowMatrixF> h(hrdf.data(), m1, m2);
+HrdfTarget target_of(std::span<const float> hrdf, std::span<const float> mean, const CodecParams& p, int m1, int m2) {
+  const Eigen::Map<const RowMatrixF> h(hrdf.data(), m1, m2), mu(mean.data(), m1, m2);
   const double m = static_cast<double>(m1) * m2;
-  return {h, h.cast<double>().squaredNorm(), m * p.epsilon * p.epsilon * p.peak * p.peak};
+  RowMatrixF r = h - mu;
+  const double total = r.cast<double>().squaredNorm();
+  return {std::move(r), total, m * p.epsilon * p.epsilon * p.peak * p.peak};
+}
+
+// A dictionary's parts (encoded_plane.h): the mean (m values), then the pairs.
+std::span<const float> mean_of(std::span<const float> dictionary, int m1, int m2) {
+  return dictionary.first(static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2));
+}
+std::span<const float> pairs_of(std::span<const float> dictionary, int m1, int m2) {
+  return dictionary.subspan(static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2));
 }
 
 ExemplarFit fit_exemplar(const float* pair, const HrdfTarget& target, const CodecParams& p, int m1, int m2) {
@@ -379,28 +390,41 @@ struct ClusterFits {
   double energy = 0.0; // sum of ||H||^2
 };
 
+// `dictionary` holds the mean and k pairs. The fits run on threads over the HRDFs (a cluster is
+// one task of encode_plane's loop, and an object clustered as one has a single cluster); the
+// sums run in HRDF order afterwards, so the result is the same on any number of threads.
 ClusterFits fit_cluster(std::span<const float> dictionary, const HrdfSet& cluster, const CodecParams& p) {
   const std::size_t nc = cluster.count();
+  const std::span<const float> mean = mean_of(dictionary, cluster.m1, cluster.m2);
+  const std::span<const float> pairs = pairs_of(dictionary, cluster.m1, cluster.m2);
   ClusterFits out;
   out.k = p.k;
   out.count.resize(nc * p.k);
   out.error.resize(nc * p.k);
   out.slack.resize(nc);
   out.best.resize(nc);
-  for (std::size_t i = 0; i < nc; ++i) {
-    const HrdfTarget target = target_of(cluster.hrdf(i), p, cluster.m1, cluster.m2);
-    const std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, cluster.m1, cluster.m2);
-    const std::size_t b = best_fit(fits);
-    for (std::size_t a = 0; a < p.k; ++a) {
-      out.count[i * p.k + a] = fits[a].count;
-      out.error[i * p.k + a] = fits[a].error;
+  std::vector<double> total(nc), budget(nc);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nc), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const HrdfTarget target = target_of(cluster.hrdf(i), mean, p, cluster.m1, cluster.m2);
+      const std::vector<ExemplarFit> fits = fit_all(pairs, p.k, target, p, cluster.m1, cluster.m2);
+      const std::size_t b = best_fit(fits);
+      for (std::size_t a = 0; a < p.k; ++a) {
+        out.count[i * p.k + a] = fits[a].count;
+        out.error[i * p.k + a] = fits[a].error;
+      }
+      out.best[i] = b;
+      out.slack[i] = std::max(target.budget, fits[b].error + kInterchangeable * target.total);
+      total[i] = target.total;
+      budget[i] = target.budget;
     }
-    out.best[i] = b;
-    out.slack[i] = std::max(target.budget, fits[b].error + kInterchangeable * target.total);
-    out.coefficients += fits[b].count;
-    out.total_error += fits[b].error;
-    out.excess_error += std::max(0.0, fits[b].error - target.budget);
-    out.energy += target.total;
+  });
+  for (std::size_t i = 0; i < nc; ++i) {
+    const std::size_t b = i * p.k + out.best[i];
+    out.coefficients += out.count[b];
+    out.total_error += out.error[b];
+    out.excess_error += std::max(0.0, out.error[b] - budget[i]);
+    out.energy += total[i];
   }
   return out;
 }
@@ -444,10 +468,12 @@ TrainedDictionary order_by_use(const std::vector<float>& dictionary, const Clust
   for (std::size_t a = 0; a < k; ++a)
     if (!taken[a]) order.push_back(a);
   const std::size_t pair = pair_size(m1, m2);
+  const auto m = static_cast<std::ptrdiff_t>(m1) * m2;
   out.values.resize(dictionary.size());
+  std::copy_n(dictionary.begin(), m, out.values.begin()); // the mean
   for (std::size_t slot = 0; slot < k; ++slot)
-    std::copy_n(dictionary.begin() + static_cast<std::ptrdiff_t>(order[slot] * pair), pair,
-                out.values.begin() + static_cast<std::ptrdiff_t>(slot * pair));
+    std::copy_n(dictionary.begin() + m + static_cast<std::ptrdiff_t>(order[slot] * pair), pair,
+                out.values.begin() + m + static_cast<std::ptrdiff_t>(slot * pair));
   return out;
 }
 
@@ -488,7 +514,8 @@ public:
 
   std::vector<float> keep_atoms(std::span<const float> dictionary, const CodecParams& p, int m1, int m2,
                                 std::uint32_t count) const override {
-    const std::size_t floats = pair_size(m1, m2) * std::min(count, p.k); // pairs are contiguous
+    // The mean, then the pairs, contiguous.
+    const std::size_t floats = static_cast<std::size_t>(m1) * m2 + pair_size(m1, m2) * std::min(count, p.k);
     return {dictionary.begin(), dictionary.begin() + static_cast<std::ptrdiff_t>(floats)};
   }
 
@@ -496,10 +523,11 @@ public:
                   int m2) const override {
     const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
     const std::size_t pair = pair_size(m1, m2);
-    if (hrdf.size() != m || dictionary.size() != pair * p.k)
+    if (hrdf.size() != m || dictionary.size() != m + pair * p.k)
       throw std::invalid_argument(fmt::format("CEOB: encode got {} values and a {}-float dictionary, expected {} and {}",
-                                              hrdf.size(), dictionary.size(), m, pair * p.k));
-    const HrdfTarget target = target_of(hrdf, p, m1, m2);
+                                              hrdf.size(), dictionary.size(), m, m + pair * p.k));
+    const HrdfTarget target = target_of(hrdf, mean_of(dictionary, m1, m2), p, m1, m2);
+    dictionary = pairs_of(dictionary, m1, m2);
     std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, m1, m2);
     std::size_t best = best_fit(fits);
     // Parseval is exact only for an exactly orthogonal pair; an fp16-rounded pair is orthogonal
@@ -568,77 +596,134 @@ namespace {
 // makes it absolute) only decide which of the two encodes the cluster better and how the pairs
 // are ordered by use (finish_training), so every epsilon shares one annealing.
 struct AnnealedPairs {
-  std::vector<float> start, trained;
-  bool black = false; // all-black cluster: start only, no annealing
+  std::vector<float> start, trained; // each the mean, then the pairs
+  bool black = false;     // nothing left to encode (all black, or all equal to the mean): start only
+  bool mean_kept = false; // the pairs encode the HRDFs less the cluster mean
   CeobTrace trace;
   std::size_t bytes() const { return (start.size() + trained.size()) * sizeof(float) + sizeof(AnnealedPairs); }
 };
 
-AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, bool record) {
-  const std::size_t nc = cluster.count();
-  const int m1 = cluster.m1, m2 = cluster.m2;
-  AnnealedPairs result;
-  CeobTrace& out = result.trace;
+// How a dictionary encodes a cluster as it will be stored (stored_error).
+struct StoredFit {
+  double error = 0.0; // squared error, summed over the HRDFs
+  // What one more coefficient is worth here: the energy of the last of the t coefficients,
+  // averaged over the HRDFs (zero for an HRDF that t does not cap).
+  double marginal = 0.0;
+};
 
-  // The training subset: K-Means++ seeding inside the cluster picks HRDFs that are far apart
-  // radiometrically, so rare highlights are represented (Section 4).
-  const std::size_t count = ceob_training_size(nc, p);
-  // Seeding picks one at a time, so the first k picks are the same however many follow: a
-  // preview (no annealing) needs only those, for the starting pairs.
-  const std::size_t picks = p.anneal ? count : std::min<std::size_t>(count, p.k);
-  const std::vector<std::size_t> picked = kmeanspp_seed(cluster, picks, derive_seed(seed, 1));
+// Encodes every HRDF of `cluster` with `dictionary` (a mean and k pairs) nearly as encode()
+// does: the dictionary and the coefficients at storage precision, t coefficients (epsilon 0),
+// the real error of the reconstruction. The pair is the one the Parseval estimate prefers
+// (encode() decides between equally sparse pairs by their real errors; one reconstruction per
+// HRDF instead of k suffices to compare two dictionaries). On threads over the HRDFs, summed
+// in HRDF order.
+StoredFit stored_error(const std::vector<float>& dictionary, const HrdfSet& cluster, const CodecParams& p) {
+  const int m1 = cluster.m1, m2 = cluster.m2;
+  std::vector<float> d = dictionary;
+  if (p.storage_fp16)
+    for (float& v : d) v = stored_value(v, p);
+  CodecParams exact = p;
+  exact.epsilon = 0.0;
+  const std::span<const float> mean = mean_of(d, m1, m2), pairs = pairs_of(d, m1, m2);
+  const std::size_t nc = cluster.count();
+  const double m = static_cast<double>(m1) * m2;
+  std::vector<double> error(nc), last(nc);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nc), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const HrdfTarget target = target_of(cluster.hrdf(i), mean, exact, m1, m2);
+      const std::vector<ExemplarFit> fits = fit_all(pairs, p.k, target, exact, m1, m2);
+      const ExemplarFit& best = fits[best_fit(fits)];
+      error[i] = exact_error(pairs.data() + pair_size(m1, m2) * best_fit(fits), target, best, best.count, exact, m1, m2);
+      const double v = best.count == p.t ? best.all.value[best.count - 1] : 0.0;
+      last[i] = m * v * v; // Parseval, at the storage scale (codec.h)
+    }
+  });
+  return {std::accumulate(error.begin(), error.end(), 0.0), std::accumulate(last.begin(), last.end(), 0.0) / static_cast<double>(nc)};
+}
+
+// Whether a cluster mean is worth its bytes: the error it takes away must exceed what the same
+// bytes spent on coefficients would take away, at the plain encoding's marginal rate (the
+// energy of its last coefficient per HRDF). A mean is m fp16 values; a coefficient an fp16
+// value and its position. And the mean must not outweigh the cluster's own coefficients: in a
+// cluster of a few HRDFs, each exact to fp16 with fewer than t coefficients, the marginal rate is
+// zero and the rate model says nothing, while the plane's other clusters would put the bytes to
+// better use. Comparing errors alone kept means on clusters of one to four HRDFs of the
+// synthetic Figure 4 sphere (quality_table.csv), where a mean makes a tiny error tinier: 0.00
+// to 0.24 dB for 4.5 % more bytes.
+bool mean_pays(const StoredFit& plain, const StoredFit& centred, std::size_t n, std::uint32_t t, int m1, int m2) {
+  const double mean_bytes = 2.0 * m1 * m2;
+  const double coefficient_bytes = 2.0 + static_cast<double>(format::bits_for(static_cast<std::uint64_t>(m1)) +
+                                                             format::bits_for(static_cast<std::uint64_t>(m2))) / 8.0;
+  const double gain = plain.error - centred.error;
+  return gain > plain.marginal * (mean_bytes / coefficient_bytes) &&
+         mean_bytes <= static_cast<double>(n) * t * coefficient_bytes;
+}
+
+// The HRDFs training reads, taken less `mu`, and the exemplar pairs it starts from.
+struct TrainingStart {
   std::vector<Matrix> h;
   std::vector<MatrixF> hf;
-  h.reserve(picks);
-  hf.reserve(picks);
+  std::vector<Exemplar> ex;
+  std::vector<float> packed; // pack_dictionary(mu, ex)
+};
+
+// Exemplar a starts as the singular bases of training HRDF a (the K-Means++ picks are far
+// apart, so the starting pairs are diverse): its own projection is then diagonal, and HRDFs like
+// it are sparse from the first S update. Random orthogonal starts (the paper's) leave
+// near-low-rank data, such as an emitter's constant HRDFs, at a fixed point where S stays
+// dense: 27 dB against 42.5 dB for the content scene's ceiling light, and a LOD level 1 of its
+// diffuse room at 31.6 dB against 57.2 dB (docs/codecs.md). A cluster with fewer HRDFs than
+// exemplars fills the rest with random orthogonal pairs.
+TrainingStart start_from(const HrdfSet& cluster, const std::vector<std::size_t>& picked, std::span<const float> mu,
+                         const CodecParams& p, std::uint64_t seed) {
+  const int m1 = cluster.m1, m2 = cluster.m2;
+  TrainingStart s;
+  const Eigen::Map<const RowMatrixF> mm(mu.data(), m1, m2);
   for (std::size_t i : picked) {
     const Eigen::Map<const RowMatrixF> hi(cluster.hrdf(i).data(), m1, m2);
-    hf.push_back(hi);
-    h.push_back(hi.cast<double>());
+    s.hf.push_back(hi - mm);
+    s.h.push_back(s.hf.back().cast<double>());
   }
-
   Rng rng(derive_seed(seed, 2));
-  Trainer tr{h, hf, p.t, {}, {}, {}, {}, {}, 0.0};
-  out.training_size = count;
-  tr.ex.resize(p.k);
-  // Exemplar a starts as the singular bases of training HRDF a (the K-Means++ picks are far
-  // apart, so the starting pairs are diverse): its own projection is then diagonal, and HRDFs
-  // like it are sparse from the first S update. Random orthogonal starts (the paper's) leave
-  // near-low-rank data, such as an emitter's constant HRDFs, at a fixed point where S stays
-  // dense: 27 dB against 42.5 dB for the content scene's ceiling light, and a LOD level 1 of
-  // its diffuse room at 31.6 dB against 57.2 dB (docs/codecs.md). A cluster with fewer HRDFs
-  // than exemplars fills the rest with random orthogonal pairs.
-  for (std::size_t a = 0; a < tr.ex.size(); ++a) {
-    Exemplar& e = tr.ex[a];
-    if (a < picks) {
-      std::tie(e.u, e.v) = singular_bases(h[a]);
+  s.ex.resize(p.k);
+  for (std::size_t a = 0; a < s.ex.size(); ++a) {
+    Exemplar& e = s.ex[a];
+    if (a < picked.size()) {
+      std::tie(e.u, e.v) = singular_bases(s.h[a]);
     } else {
       e.u = random_orthogonal(m1, rng);
       e.v = random_orthogonal(m2, rng);
     }
     e.refresh();
   }
-  result.start = pack_dictionary(tr.ex);
-  if (!p.anneal) return result; // the preview: the starting pairs are the dictionary
+  s.packed = pack_dictionary(mu, s.ex);
+  return s;
+}
+
+// Deterministic annealing (Eq. 1-2) from `start`: the trained pairs, packed with `mu`, or empty
+// where there is nothing to train (the training HRDFs all black: any basis is exact).
+std::vector<float> train_pairs(TrainingStart& start, std::span<const float> mu, const CodecParams& p, bool record,
+                               CeobTrace& out) {
+  const std::size_t count = start.h.size();
+  Trainer tr{start.h, start.hf, p.t, start.ex, {}, {}, {}, {}, 0.0};
   tr.s.assign(count, std::vector<SparseS>(p.k));
   tr.energy = Matrix::Zero(static_cast<Eigen::Index>(count), p.k);
   tr.membership = Matrix::Constant(static_cast<Eigen::Index>(count), p.k, 1.0 / p.k);
   tr.norm2.resize(count);
   double mean_energy = 0.0;
-  for (std::size_t i = 0; i < count; ++i) mean_energy += tr.norm2[i] = h[i].squaredNorm();
+  for (std::size_t i = 0; i < count; ++i) mean_energy += tr.norm2[i] = start.h[i].squaredNorm();
   mean_energy /= static_cast<double>(count);
-
-  if (!(mean_energy > 0.0)) { // all-black cluster: any basis is exact
-    result.black = true;
-    return result;
-  }
+  if (!(mean_energy > 0.0)) return {};
 
   const auto note = [&](int level) {
     if (!record) return;
     out.free_energy.push_back(tr.free_energy_exact());
     out.level.push_back(level);
   };
-
+  out.levels = out.sweeps = 0;
+  out.converged = false;
+  out.free_energy.clear();
+  out.level.clear();
   tr.beta = kBetaStart / mean_energy;
   tr.update_s();
   for (int level = 0; level < kMaxLevels; ++level) {
@@ -667,7 +752,70 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
     tr.beta *= kBetaGrowth;
   }
   out.binariness = tr.binariness();
-  result.trained = pack_dictionary(tr.ex);
+  return pack_dictionary(mu, tr.ex);
+}
+
+AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t seed, bool record) {
+  const std::size_t nc = cluster.count();
+  AnnealedPairs result;
+  CeobTrace& out = result.trace;
+
+  // The training subset: K-Means++ seeding inside the cluster picks HRDFs that are far apart
+  // radiometrically, so rare highlights are represented (Section 4). Its L1 distances do not
+  // change when a mean is subtracted, so both variants below train on the same picks.
+  const std::size_t count = ceob_training_size(nc, p);
+  // Seeding picks one at a time, so the first k picks are the same however many follow: a
+  // preview (no annealing) needs only those, for the starting pairs.
+  const std::size_t picks = p.anneal ? count : std::min<std::size_t>(count, p.k);
+  const std::vector<std::size_t> picked = kmeanspp_seed(cluster, picks, derive_seed(seed, 1));
+  out.training_size = count;
+
+  // The cluster mean (in HRDF order, in double: the same bits on any thread count).
+  const std::size_t m = cluster.hrdf_size();
+  std::vector<double> sum(m, 0.0);
+  for (std::size_t i = 0; i < nc; ++i) {
+    const std::span<const float> hi = cluster.hrdf(i);
+    for (std::size_t j = 0; j < m; ++j) sum[j] += hi[j];
+  }
+  std::vector<float> mean(m);
+  for (std::size_t j = 0; j < m; ++j) mean[j] = static_cast<float>(sum[j] / static_cast<double>(nc));
+  const std::vector<float> no_mean(m, 0.0f);
+  const bool may_use_mean = p.cluster_means && mean != no_mean;
+
+  // The paper's codec first: pairs for the HRDFs as they are.
+  TrainingStart plain = start_from(cluster, picked, no_mean, p, seed);
+  result.start = plain.packed;
+  if (p.anneal) result.trained = train_pairs(plain, no_mean, p, record, out);
+  if (!may_use_mean) {
+    result.black = p.anneal && result.trained.empty();
+    return result;
+  }
+
+  // Cluster means (not in the paper): CPCA's stored mean makes near-constant HRDFs (emitters,
+  // diffuse walls) almost free, while an exemplar pair spends coefficients on the part every
+  // HRDF of the cluster shares and, at fp16, reconstructs even a constant HRDF only to the
+  // rounding of its factors (the content scene's ceiling light: 44.8 dB against CPCA's 56.2).
+  // The HRDFs are encoded less their mean only where that measures better than the paper's
+  // codec: when the starting pairs for the HRDFs less the mean encode the whole cluster, as it
+  // will be stored, with less error than the better of the plain start and the plain trained
+  // pairs, training runs again on the HRDFs less the mean, and its result replaces the plain
+  // one. Training from a start that looked better first (without this comparison against the
+  // trained plain pairs) lost 1.8 dB on the Figure 4 sphere at t = 16, where plain training
+  // gains more than the mean does. The comparison is at t coefficients (epsilon 0), so that it
+  // does not depend on epsilon and one annealing serves every epsilon; the mean must take
+  // more error away than its bytes would as coefficients (mean_pays).
+  StoredFit plain_fit = stored_error(result.start, cluster, p);
+  if (!result.trained.empty())
+    if (const StoredFit trained = stored_error(result.trained, cluster, p); trained.error < plain_fit.error) plain_fit = trained;
+  TrainingStart centred = start_from(cluster, picked, mean, p, seed);
+  if (!mean_pays(plain_fit, stored_error(centred.packed, cluster, p), nc, p.t, cluster.m1, cluster.m2)) {
+    result.black = p.anneal && result.trained.empty();
+    return result;
+  }
+  result.mean_kept = out.mean_kept = true;
+  result.start = centred.packed;
+  result.trained = p.anneal ? train_pairs(centred, mean, p, record, out) : std::vector<float>{};
+  result.black = p.anneal && result.trained.empty(); // all equal to the mean: nothing left to encode
   return result;
 }
 
@@ -676,7 +824,8 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
 TrainedDictionary finish_training(const AnnealedPairs& pairs, const HrdfSet& cluster, const CodecParams& p,
                                   CeobTrace& out) {
   const int m1 = cluster.m1, m2 = cluster.m2;
-  if (pairs.black || pairs.trained.empty()) { // all black, or a preview (CodecParams::anneal)
+  out.mean_kept = pairs.mean_kept;
+  if (pairs.black || pairs.trained.empty()) { // nothing to encode, or a preview (CodecParams::anneal)
     out.kept_start = !pairs.black;
     return order_by_use(pairs.start, fit_cluster(pairs.start, cluster, p), m1, m2);
   }
@@ -736,6 +885,8 @@ public:
     feed(p.train_fraction);
     feed(p.membership_tolerance);
     feed(p.anneal); // train_ceob never stores a preview; keyed anyway, so it never could match one
+    feed(p.cluster_means);
+    feed(p.storage_fp16); // the means' choice measures at storage precision
     feed(seed);
     XXH3_128bits_update(state, cluster.values.data(), cluster.values.size_bytes());
     const Key key{XXH3_128bits_digest(state)};

@@ -5,8 +5,10 @@
 // (decode.h) and the GPU shaders reconstruct from it.
 //
 // Dictionary layout of one cluster, by method (k = `atoms`, m = m1*m2):
-//   CEOB  k exemplar pairs, each U (m1 x m1, row-major, U(xi1, r)) then V (m2 x m2,
-//         row-major, V(xi2, c)); H = U S V^T (Eq. 1, 4).
+//   CEOB  the cluster's mean mu (m values, row-major (xi1, xi2); all zero where the codec
+//         keeps none), then k exemplar pairs, each U (m1 x m1, row-major, U(xi1, r)) then V
+//         (m2 x m2, row-major, V(xi2, c)); H = mu + U S V^T (Eq. 1, 4 on the HRDFs less mu;
+//         the paper has no mean, docs/codecs.md "Cluster means").
 //   CPCA  the mean mu (m values), then V (m x k, row-major, V(alpha, j)), orthogonal
 //         columns (Eq. 3). Coefficients are projections onto V, so V is not scaled by the
 //         singular values; the product is the same as the paper's.
@@ -78,6 +80,9 @@ struct EncodedPlane {
 
 // Dictionary floats one cluster needs for `method` at this resolution and atom count.
 std::size_t dictionary_size(Method method, int m1, int m2, std::uint32_t atoms);
+
+// CEOB: whether any cluster's mean is non-zero (the .slf format stores the means only then).
+bool has_cluster_means(const EncodedPlane& plane);
 
 // Checks every count, offset and index so that the decoders can run without bounds checks.
 // Returns an empty string when valid, else what is wrong and where. Safe on any input.

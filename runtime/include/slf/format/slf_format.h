@@ -37,8 +37,9 @@ inline constexpr std::array<std::uint8_t, 8> kMagic{0x89, 'S', 'L', 'F', '\r', '
 // A reader rejects any other major version; a newer minor version of the same major only adds
 // optional content (longer header, new section types, optional feature bits) that it skips.
 // 1.1 added the sample lookup section (SectionType::sample_lookup); 1.0 files have none.
+// 1.2 added the plane flag kPlaneClusterMeans, which 1.0 and 1.1 readers refuse (unknown flag).
 inline constexpr std::uint16_t kMajorVersion = 1;
-inline constexpr std::uint16_t kMinorVersion = 1;
+inline constexpr std::uint16_t kMinorVersion = 2;
 inline constexpr std::uint64_t kAlignment = 16;
 
 // Required features: a reader that does not know a set bit must reject the file.
@@ -219,7 +220,10 @@ unsigned lookup_bits(std::uint64_t n); // bits_for(n + 1)
 
 inline constexpr std::uint8_t kPlaneUniformCounts = 1u << 0;    // every HRDF has `layers` coefficients: no counts section
 inline constexpr std::uint8_t kPlaneImplicitIndices = 1u << 1;  // coefficient r of every HRDF has index r: no indices section
-inline constexpr std::uint8_t kPlaneKnownFlags = kPlaneUniformCounts | kPlaneImplicitIndices;
+// CEOB only: each cluster's dictionary starts with its mean (m1*m2 values). Without it the
+// means are all zero and not stored: the reader restores them (encoded_plane.h's layout).
+inline constexpr std::uint8_t kPlaneClusterMeans = 1u << 2;
+inline constexpr std::uint8_t kPlaneKnownFlags = kPlaneUniformCounts | kPlaneImplicitIndices | kPlaneClusterMeans;
 
 inline constexpr std::size_t kPlaneInfoSize = 88;
 namespace plane_field {
@@ -285,7 +289,8 @@ float half_value(std::uint16_t bits); // exact widening; NaN and inf bit pattern
 struct PlaneLayout {
   unsigned cluster_bits = 0, exemplar_bits = 0, count_bits = 0, index_bits = 0;
   unsigned row_bits = 0, col_bits = 0; // CEOB
-  std::uint64_t dictionary_floats = 0; // per cluster
+  std::uint64_t dictionary_floats = 0; // per cluster, in memory (dictionary_size)
+  std::uint64_t stored_mean_gap = 0;   // per cluster: the floats of a CEOB mean that is not stored (0 or m)
   std::uint64_t lod_table = 0, cluster_map = 0, exemplars = 0, counts = 0, dictionary = 0, values = 0, indices = 0;
   bool has_exemplars = false, has_counts = false, has_indices = false;
 };
@@ -301,7 +306,7 @@ std::uint64_t payload_bytes(const PlaneLayout& layout);
 // ---- an EncodedPlane as stored -----------------------------------------------------------
 
 // The shape fields of a validate()d plane's record: method, subsample, flags (uniform counts,
-// implicit indices), m1, m2, atoms, clusters, n, coefficient_total and layers (the largest
+// implicit indices, cluster means), m1, m2, atoms, clusters, n, coefficient_total and layers (the largest
 // count). The requested parameters and the metrics are the writer's to fill. nullopt when a
 // count exceeds the record's 32-bit fields.
 std::optional<PlaneInfo> plane_shape(const EncodedPlane& plane);

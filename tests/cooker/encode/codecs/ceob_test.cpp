@@ -30,10 +30,10 @@ TEST(Ceob, TrainedExemplarsAreOrthogonal) {
   const CodecParams params = small_params();
   const std::vector<float> dict = train_ceob(as_set(p), params, 7).values;
   ASSERT_EQ(dict.size(), dictionary_size(Method::ceob, kM1, kM2, params.k));
-  const std::size_t pair = kM1 * kM1 + kM2 * kM2;
+  const std::size_t pair = kM1 * kM1 + kM2 * kM2, mean = kM1 * kM2; // the mean comes first
   for (std::uint32_t a = 0; a < params.k; ++a) {
-    const Eigen::Map<const RowMatrix> u(dict.data() + a * pair, kM1, kM1);
-    const Eigen::Map<const RowMatrix> v(dict.data() + a * pair + kM1 * kM1, kM2, kM2);
+    const Eigen::Map<const RowMatrix> u(dict.data() + mean + a * pair, kM1, kM1);
+    const Eigen::Map<const RowMatrix> v(dict.data() + mean + a * pair + kM1 * kM1, kM2, kM2);
     EXPECT_LT((u.cast<double>().transpose() * u.cast<double>() / kM1 - Eigen::MatrixXd::Identity(kM1, kM1)).norm(), 1e-5);
     EXPECT_LT((v.cast<double>().transpose() * v.cast<double>() / kM2 - Eigen::MatrixXd::Identity(kM2, kM2)).norm(), 1e-5);
   }
@@ -90,10 +90,10 @@ TEST(Ceob, PreviewIsTheStartTrainingImprovesOn) {
   EXPECT_EQ(trace.sweeps, 0);
   EXPECT_TRUE(trace.kept_start);
   EXPECT_EQ(trace.training_size, ceob_training_size(p.n, preview));
-  const std::size_t pair = kM1 * kM1 + kM2 * kM2;
-  ASSERT_EQ(start.values.size(), pair * preview.k);
+  const std::size_t pair = kM1 * kM1 + kM2 * kM2, mean = kM1 * kM2;
+  ASSERT_EQ(start.values.size(), mean + pair * preview.k);
   for (std::uint32_t a = 0; a < preview.k; ++a) {
-    const Eigen::Map<const RowMatrix> u(start.values.data() + a * pair, kM1, kM1);
+    const Eigen::Map<const RowMatrix> u(start.values.data() + mean + a * pair, kM1, kM1);
     EXPECT_LT((u.cast<double>().transpose() * u.cast<double>() / kM1 - Eigen::MatrixXd::Identity(kM1, kM1)).norm(), 1e-5);
   }
   const TrainedDictionary trained = train_ceob(as_set(p), small_params(), 9, nullptr, false, /*memo=*/false);
@@ -120,6 +120,9 @@ TEST(Ceob, PreviewEqualsTheStartTrainingKeeps) {
   HrdfPlane p(24, kM1, kM2);
   for (std::size_t i = 0; i < p.n; ++i) std::copy_n(lobes.hrdf(i % 2).begin(), p.hrdf_size(), p.hrdf(i).begin());
   CodecParams params{.k = 2, .t = 8, .epsilon = 0.0, .peak = 4.0};
+  // Without cluster means: less the mean, the two HRDFs are one difference and its negative,
+  // where training ties its start instead of keeping it (the means' own tests are below).
+  params.cluster_means = false;
   CeobTrace trace;
   const TrainedDictionary trained = train_ceob(as_set(p), params, 3, &trace, false, /*memo=*/false);
   ASSERT_TRUE(trace.kept_start) << "training did not keep its start here: the test says nothing";
@@ -128,6 +131,92 @@ TEST(Ceob, PreviewEqualsTheStartTrainingKeeps) {
   const TrainedDictionary preview = train_ceob(as_set(p), params, 3);
   EXPECT_EQ(preview.values, trained.values);
   EXPECT_EQ(preview.useful, trained.useful);
+}
+
+// Datasets for the cluster means: a near-constant emitter (a bright constant plus a faint
+// glossy part, like the content scene's ceiling light), the lobes, and single spikes of either
+// sign at scattered positions (each 1-sparse in the identity pair; less their mean, none is).
+HrdfPlane near_constant_plane(std::size_t n) {
+  HrdfPlane p = lobe_plane(n, kM1, kM2, 31);
+  for (float& v : p.values) v = 3.0f + 0.02f * v;
+  return p;
+}
+HrdfPlane spike_plane(std::size_t n) {
+  HrdfPlane p(n, kM1, kM2);
+  std::fill(p.values.begin(), p.values.end(), 0.0f);
+  for (std::size_t i = 0; i < n; ++i)
+    p.at(i, static_cast<int>((7 * i) % kM1), static_cast<int>((3 * i) % kM2)) = (i % 2 ? -1.0f : 1.0f) * (1.0f + 0.1f * static_cast<float>(i % 5));
+  return p;
+}
+
+// `p` encoded as one cluster, stored at fp16 or not.
+EncodedPlane one_cluster(const HrdfPlane& p, const CodecParams& params, bool fp16) {
+  return encode_plane(p, std::vector<std::uint32_t>(p.n, 0), ceob_codec(), params, {.seed = 9, .round_to_fp16 = fp16});
+}
+double squared_error(const HrdfPlane& p, const EncodedPlane& e) { return compare_encoded(p, e, 1.0).sum_squared_error; }
+
+// Not in the paper (docs/codecs.md, "Cluster means"): at fp16 an exemplar pair reconstructs even
+// a constant HRDF only to the rounding of its factors, while a stored mean is exact to its own
+// rounding. A near-constant cluster is then encoded less its mean, an order of magnitude better.
+TEST(Ceob, ClusterMeansMakeANearConstantClusterNearlyExact) {
+  const HrdfPlane p = near_constant_plane(48);
+  CodecParams with = small_params(), without = small_params();
+  with.storage_fp16 = without.storage_fp16 = true; // as encode_plane sets it
+  without.cluster_means = false;
+  const EncodedPlane a = one_cluster(p, with, true), b = one_cluster(p, without, true);
+  EXPECT_TRUE(has_cluster_means(a));
+  EXPECT_FALSE(has_cluster_means(b));
+  const double e_with = squared_error(p, a), e_without = squared_error(p, b);
+  EXPECT_LT(e_with, 0.5 * e_without) << "with the mean " << e_with << ", without " << e_without; // 3.6x measured
+}
+
+// The mean is kept only where it measures better than the paper's codec: the encoding with
+// cluster means is never worse than without, and where the mean is not kept it is the paper's
+// codec bit for bit.
+TEST(Ceob, ClusterMeansAreKeptOnlyWhereTheyMeasureBetter) {
+  int kept = 0, not_kept = 0;
+  struct Case {
+    HrdfPlane plane;
+    bool fp16;
+    std::uint32_t t;
+  };
+  for (const Case& c : {Case{near_constant_plane(40), true, 8}, Case{near_constant_plane(40), false, 2},
+                        Case{lobe_plane(40, kM1, kM2, 32), false, 8}, Case{spike_plane(40), false, 8}}) {
+    CodecParams with = small_params(), without = small_params();
+    with.t = without.t = c.t;
+    with.storage_fp16 = without.storage_fp16 = c.fp16;
+    without.cluster_means = false;
+    const EncodedPlane a = one_cluster(c.plane, with, c.fp16), b = one_cluster(c.plane, without, c.fp16);
+    const double e_with = squared_error(c.plane, a), e_without = squared_error(c.plane, b);
+    EXPECT_LE(e_with, e_without * (1.0 + 1e-3)) << "t " << c.t << (c.fp16 ? " fp16" : "");
+    if (has_cluster_means(a)) {
+      EXPECT_LT(e_with, e_without) << "a mean kept where it does not help";
+      ++kept;
+      continue;
+    }
+    ++not_kept;
+    EXPECT_EQ(a.dictionary, b.dictionary);
+    EXPECT_EQ(a.coefficients, b.coefficients);
+  }
+  EXPECT_GT(kept, 0) << "no dataset kept its mean: the test says nothing";
+  EXPECT_GT(not_kept, 0) << "every dataset kept its mean: the test says nothing";
+}
+
+// The preview compares the plain and the centred starting pairs, training the centred start
+// against the better of the plain start and the plain trained pairs: where training keeps the
+// mean, the preview keeps the same one.
+TEST(Ceob, ThePreviewKeepsTheMeanWhereTrainingDoes) {
+  const HrdfPlane p = near_constant_plane(32);
+  CodecParams params = small_params();
+  params.storage_fp16 = true;
+  CeobTrace trained, preview;
+  const TrainedDictionary t = train_ceob(as_set(p), params, 4, &trained, false, /*memo=*/false);
+  params.anneal = false;
+  const TrainedDictionary v = train_ceob(as_set(p), params, 4, &preview);
+  ASSERT_TRUE(trained.mean_kept);
+  EXPECT_TRUE(preview.mean_kept);
+  const std::size_t m = kM1 * kM2;
+  EXPECT_TRUE(std::equal(t.values.begin(), t.values.begin() + m, v.values.begin())) << "the two stored different means";
 }
 
 TEST(Ceob, FreeEnergyNeverIncreasesWithinATemperature) {
@@ -160,9 +249,10 @@ TEST(Ceob, ParsevalDroppedEnergyIsTheReconstructionError) {
   const std::vector<std::uint32_t> zeros(p.n, 0);
   const EncodedPlane e = encode_plane(p, zeros, ceob_codec(), params, {.round_to_fp16 = false});
   std::vector<float> rec(p.hrdf_size());
+  const float* mean = e.cluster_dictionary(0); // the pair encodes H - mu (zero where none is kept)
   for (std::size_t i = 0; i < p.n; ++i) {
     double total = 0.0, kept = 0.0, error = 0.0;
-    for (float v : p.hrdf(i)) total += static_cast<double>(v) * v;
+    for (std::size_t a = 0; a < p.hrdf_size(); ++a) total += std::pow(static_cast<double>(p.hrdf(i)[a]) - mean[a], 2);
     // Stored coefficients are S / sqrt(m1 m2) (the storage scale): each carries m times its square.
     for (std::uint64_t j = e.coefficient_offset[i]; j < e.coefficient_offset[i + 1]; ++j)
       kept += static_cast<double>(kM1 * kM2) * e.coefficients[j].value * e.coefficients[j].value;
@@ -230,7 +320,7 @@ TEST(Ceob, PicksTheSparsestExemplar) {
   // An HRDF that is exactly 2-sparse in exemplar 1 of a hand-made dictionary (exemplar 0 is a
   // rotation that spreads it), so the testing phase must choose exemplar 1 with 2 coefficients.
   const int m1 = 4, m2 = 4;
-  std::vector<float> dict;
+  std::vector<float> dict(16, 0.0f); // a zero mean, then the pairs
   Eigen::MatrixXd rot = Eigen::MatrixXd::Identity(4, 4);
   const double c = std::cos(0.7), s = std::sin(0.7);
   rot.block<2, 2>(0, 0) << c, -s, s, c;

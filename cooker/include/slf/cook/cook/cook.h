@@ -75,6 +75,9 @@ struct CookSettings {
   // k HRDFs); every HRDF is then encoded. Smaller trains faster at some cost in quality.
   double train_fraction = 0.5;
   bool chroma_subsample = false;                      // encode Cb, Cr at half angular resolution
+  // CEOB: encode a cluster less its mean where that measures better (CodecParams::cluster_means);
+  // false is the paper's codec.
+  bool cluster_means = true;
   // CEOB without annealing: the singular-basis start pairs (CodecParams::anneal), in a fraction
   // of the time. The editor's preview while the trained encoding runs; never in a config.
   bool ceob_preview = false;

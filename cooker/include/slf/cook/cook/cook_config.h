@@ -5,7 +5,7 @@
 //   {
 //     "method": ["ceob", "cpca"], "clusters": 8, "exemplars": 16, "sparsity": [32, 16, 16],
 //     "error": 0.0, "train_fraction": 0.5, "angular": "32x16", "resolution": 64, "spp": 256, "lod_levels": 4,
-//     "chroma_subsample": false, "placement": "auto", "environment": [1, 1, 1],
+//     "chroma_subsample": false, "cluster_means": true, "placement": "auto", "environment": [1, 1, 1],
 //     "seed": 1, "threads": 0, "cache": "cache/", "output": "out/", "report": "report.json",
 //     "quiet": false,
 //     "objects": { "Floor": { "resolution": 128, "sparsity": [48, 16, 16] } }

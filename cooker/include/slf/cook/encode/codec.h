@@ -45,6 +45,9 @@ struct CodecParams {
   // CEOB: false skips annealing and encodes with the exemplar pairs' singular-basis start (a
   // preview: the editor shows it while the trained pairs are computed; ceob.h).
   bool anneal = true;
+  // CEOB: encode a cluster's HRDFs less their mean where that measures better (ceob.h); false
+  // is the paper's codec, with no mean.
+  bool cluster_means = true;
   // K-SVD: dictionary-update iterations.
   std::uint32_t ksvd_iterations = 10;
   // Whether coefficients will be stored at fp16 (encode_plane sets it from

@@ -23,6 +23,10 @@
 // Training ends by keeping the better of the trained pairs and their singular-basis start on
 // the whole cluster, and orders the pairs by use (Codec::train): a cluster of one distinct
 // HRDF needs one pair, and encode_plane stores no more than the plane's clusters need.
+//
+// Not in the paper: a cluster whose HRDFs share much (an emitter, a diffuse wall) is encoded
+// less its mean, where that measures better from the starting pairs (ceob.cpp, "Cluster
+// means"; docs/codecs.md). The mean is stored with the pairs and decoded as H = mu + U S V^T.
 #pragma once
 
 #include <cstdint>
@@ -49,10 +53,11 @@ struct CeobTrace {
   bool converged = false;  // binariness fell below membership_tolerance within the level cap
   std::size_t training_size = 0;
   bool kept_start = false; // the singular-basis start encoded the cluster better than training
+  bool mean_kept = false;  // the pairs encode the HRDFs less the cluster mean (CodecParams::cluster_means)
 };
 
-// Trains one cluster's exemplars: the dictionary in the EncodedPlane CEOB layout (k pairs,
-// each sqrt(m1) U then sqrt(m2) V, row-major), ordered by use (Codec::train). `record` fills
+// Trains one cluster's exemplars: the dictionary in the EncodedPlane CEOB layout (the cluster
+// mean or zeros, then k pairs, each sqrt(m1) U then sqrt(m2) V, row-major), ordered by use (Codec::train). `record` fills
 // trace->free_energy (slower). Deterministic in seed. The annealed pairs of recent clusters are
 // kept in memory and reused where only epsilon differs (ceob.cpp, AnnealMemo); `memo` = false
 // anneals afresh and keeps nothing (benchmarks; the tests that compare the two). A hit returns
