@@ -27,7 +27,7 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
   apply_cook_config(R"({
     "method": ["cpca", "sh"], "clusters": 5, "exemplars": 7, "sparsity": [9, 5, 3], "error": 0.01, "train_fraction": 0.25,
     "angular": "16x8", "resolution": 20, "spp": 33, "lod_levels": 3, "chroma_subsample": true,
-    "placement": "vertex", "environment": [0.5, 1, 2], "seed": 99, "threads": 2,
+    "cluster_means": false, "placement": "vertex", "environment": [0.5, 1, 2], "seed": 99, "threads": 2,
     "cache": "cache", "output": "/abs/out", "report": "r.json", "quiet": true, "target_psnr": 48.5,
     "objects": {"Floor": {"resolution": 40, "spp": 12, "clusters": 2, "exemplars": 3, "sparsity": 4, "error": 0.5,
                           "budget": 5000, "train_fraction": 0.75, "chroma_subsample": false,
@@ -46,6 +46,7 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
   EXPECT_EQ(s.bake.incident_samples, 33);
   EXPECT_EQ(s.lod_levels, 3);
   EXPECT_TRUE(s.chroma_subsample);
+  EXPECT_FALSE(s.cluster_means);
   EXPECT_EQ(s.placement.mode, PlacementMode::vertex);
   ASSERT_TRUE(s.environment && s.environment->color);
   EXPECT_EQ(*s.environment->color, glm::vec3(0.5f, 1.0f, 2.0f));
@@ -114,6 +115,7 @@ TEST(CookConfig, MistakesNameTheFileAndTheKey) {
       {R"({"environment": [1, -1, 1]})", "environment", "finite and >= 0"},
       {R"({"environment": {"r": 1}})", "environment", "must be [r, g, b]"},
       {R"({"chroma_subsample": 1})", "chroma_subsample", "true or false"},
+      {R"({"cluster_means": "no"})", "cluster_means", "true or false"},
       {R"({"objects": {"Floor": 4}})", "objects.Floor", "must be a JSON object"},
       {R"({"objects": {"Floor": {"resolution": 9000}}})", "objects.Floor.resolution", "out of range"},
       {R"({"cache": ""})", "cache", "must not be empty"},
@@ -164,6 +166,7 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   s.bake.incident_samples = 77;
   s.lod_levels = 3;
   s.chroma_subsample = true;
+  s.cluster_means = false;
   ImportOptions::EnvironmentOverride environment;
   environment.color = glm::vec3(0.1f, 0.25f, 3.0f);
   s.environment = environment;
@@ -204,6 +207,7 @@ TEST(CookConfig, WrittenConfigReadsBackIntoTheSameSettings) {
   EXPECT_EQ(back.bake.incident_samples, 77);
   EXPECT_EQ(back.lod_levels, 3);
   EXPECT_TRUE(back.chroma_subsample);
+  EXPECT_FALSE(back.cluster_means);
   ASSERT_TRUE(back.environment && back.environment->color);
   EXPECT_EQ(*back.environment->color, *s.environment->color);
   EXPECT_EQ(back.seed, s.seed);

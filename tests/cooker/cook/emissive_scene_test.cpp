@@ -156,6 +156,34 @@ TEST_F(EmissiveSceneTest, EmittersCostCeobNoMoreThanCpca) {
   }
 }
 
+// An emitter's HRDFs at fp16: exemplar pairs reconstruct a bright constant only to the rounding
+// of their factors, CPCA's stored mean is exact to its own. With cluster means (the default)
+// CEOB encodes the lamps less their mean and gains on them; without (the paper's codec, the
+// cook setting off) it does not, and nothing else in the cook changes.
+TEST_F(EmissiveSceneTest, ClusterMeansLiftTheEmitters) {
+  const fs::path scene = write_emissive_scene(dir_ / "in", /*with_receivers=*/true);
+  CookSettings s = emissive_settings(scene, dir_ / "out", dir_ / "cache");
+  s.methods = {Method::ceob};
+  s.clusters = 4;
+  s.exemplars = 4;
+  s.sparsity = {8, 4, 4};
+  const CookReport with = cook_scene(s);
+  s.cluster_means = false;
+  const CookReport without = cook_scene(s);
+  ASSERT_EQ(with.objects.size(), without.objects.size());
+  int lamps = 0;
+  for (std::size_t o = 0; o < with.objects.size(); ++o) {
+    SCOPED_TRACE(with.objects[o].name);
+    const double a = with.objects[o].encodings[0].rgb.psnr_eq5, b = without.objects[o].encodings[0].rgb.psnr_eq5;
+    EXPECT_GE(a, b - 1e-9) << "cluster means lost quality";
+    if (with.objects[o].name.rfind("Lamp", 0) == 0) {
+      EXPECT_GT(a, b + 3.0) << "with means " << a << " dB, without " << b << " dB";
+      ++lamps;
+    }
+  }
+  EXPECT_GT(lamps, 0);
+}
+
 // `--exemplars` sets K-SVD's atoms; where t was not given, K-SVD's t follows it (it needs
 // t <= k) instead of failing with the default t = 32 (issue 8).
 TEST_F(EmissiveSceneTest, KsvdDefaultSparsityFollowsTheExemplars) {
