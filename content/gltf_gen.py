@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: Apache-2.0
 """Geometry and glTF writing shared by the generators of slfkit's bundled content
-(content/*/make_*.py): small vector helpers, lightmap chart packing, quads, boxes, UV spheres
-and tori with a second, area-proportional UV set (TEXCOORD_1) for the texel placement, the
+(content/*/make_*.py): small vector helpers, lightmap chart packing, quads, boxes, UV spheres,
+tori and disks with a second, area-proportional UV set (TEXCOORD_1) for the texel placement, the
 self-checks every primitive passes, and a writer of one .bin with its accessors.
 
 Standard library only. Deterministic: the same calls give byte-identical files.
@@ -213,6 +213,45 @@ def torus(major, minor, seg, sides, height=None):
             a, b = idx[j][i], idx[j][i + 1]
             c, d = idx[j + 1][i], idx[j + 1][i + 1]
             g["tri"] += [(a, b, d), (a, d, c)]
+    return g
+
+
+def disk(radius, seg, rings, facing=-1):
+    """Flat disk of `radius` in the XZ plane centred at the origin, normal `facing` * Y (-1: facing
+    down, an area light over a scene; +1: facing up), made of a fan of `seg` triangles around one
+    centre vertex and `rings` - 1 further rings of 2 * seg triangles at equal radius steps.
+    TEXCOORD_0: the planar map (u, v) = (0.5 + x / 2r, 0.5 + z / 2r) of the disk's bounding
+    square. TEXCOORD_1: the same map inset by the gutter, one round chart (area-proportional, as
+    the surface is flat; it covers pi / 4 of the chart's square)."""
+    assert facing in (-1, 1)
+    g = new_geom()
+    n = (0.0, float(facing), 0.0)
+
+    def vert(x, z):
+        u, v = 0.5 + x / (2 * radius), 0.5 + z / (2 * radius)
+        g["pos"].append((x, 0.0, z))
+        g["nrm"].append(n)
+        g["uv0"].append((u, v))
+        g["uv1"].append(inset(u, v))
+        return len(g["pos"]) - 1
+
+    def tri(a, b, c):  # (centre side, phi_i, phi_i+1): winds about -Y as phi goes from x to z
+        g["tri"].append((a, b, c) if facing < 0 else (a, c, b))
+
+    centre = vert(0.0, 0.0)
+    ring_index = []
+    for r in range(1, rings + 1):
+        rr = radius * r / rings
+        ring_index.append([vert(rr * math.cos(2 * math.pi * i / seg), rr * math.sin(2 * math.pi * i / seg))
+                           for i in range(seg)])
+    for i in range(seg):
+        j = (i + 1) % seg
+        tri(centre, ring_index[0][i], ring_index[0][j])
+        for r in range(rings - 1):
+            a, b = ring_index[r][i], ring_index[r][j]
+            c, d = ring_index[r + 1][i], ring_index[r + 1][j]
+            tri(a, c, d)
+            tri(a, d, b)
     return g
 
 

@@ -9,8 +9,11 @@
                        as index (bits 0..15) | fp16 value (bits 16..31); a zero word past an
                        HRDF's count. LOD l reads the first ceil(t / 2^l) layers.
      dictionary A, B   sampler2DArray (R16F, linear filtering, clamped):
-                       CEOB  A = U rows, width m1 (column r), height m1 (row xi1), one layer per
-                             cluster * k + exemplar; B = V likewise at m2.
+                       CEOB  A = U rows, width max(m1, m2) (column r < m1), height m1 (row
+                             xi1), one layer per cluster * k + exemplar, then one layer per
+                             cluster holding its mean (x = xi2 < m2, y = xi1; the padding
+                             repeats column m2 - 1; zero where the cluster keeps none);
+                             B = V likewise at m2, m2 x m2.
                        CPCA  A = the mean, m2 x m1 (x = xi2, y = xi1), one layer per cluster;
                              B = the basis, one m2 x m1 layer per cluster * k + component.
                        K-SVD A = the atoms, one m2 x m1 layer per cluster * K + atom.

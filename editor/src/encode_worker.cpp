@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "slf/cook/cook/cook_config.h"
+
 namespace slf::editor {
 namespace {
 
@@ -92,6 +94,22 @@ std::size_t EncodeWorker::dropped() const {
   return dropped_;
 }
 
+// What CEOB's annealing reads of a request: its settings without epsilon and the target mode,
+// which only choose between annealed pairs (ceob.cpp's memo keeps them, keyed the same way).
+// A request whose key is that of the last trained CEOB encoding re-encodes from the memo in
+// a fraction of a preview's time: an error-threshold change needs no preview.
+std::string EncodeWorker::annealed_key(cook::CookSettings s) const {
+  s.epsilon = 0.0;
+  s.target.reset();
+  for (auto& [name, o] : s.objects) {
+    o.epsilon.reset();
+    o.target.reset();
+  }
+  std::erase_if(s.objects, [](const auto& entry) { return entry.second == cook::ObjectOverrides{}; }); // only epsilon or a target
+  s.methods = {Method::ceob};
+  return cook::cook_config_json(s, options_.work_dir, nullptr);
+}
+
 void EncodeWorker::run() {
   for (;;) {
     Request request;
@@ -103,10 +121,12 @@ void EncodeWorker::run() {
       pending_.reset();
       running_ = true;
     }
-    // The request's methods in its order, with CEOB's preview before the first slow one.
+    // The request's methods in its order, with CEOB's preview before the first slow one; none
+    // where CEOB's annealing is already in memory (annealed_key).
     std::vector<std::pair<Method, bool>> jobs;
     bool preview_due = options_.ceob_preview &&
-                       std::find(request.methods.begin(), request.methods.end(), Method::ceob) != request.methods.end();
+                       std::find(request.methods.begin(), request.methods.end(), Method::ceob) != request.methods.end() &&
+                       annealed_key(request.settings) != annealed_;
     for (Method m : request.methods) {
       if (preview_due && (m == Method::ceob || m == Method::ksvd)) {
         jobs.emplace_back(Method::ceob, true);
@@ -190,6 +210,7 @@ void EncodeWorker::cook_one(const Request& request, Method method, bool preview)
     ++dropped_;
     return;
   }
+  if (method == Method::ceob && !preview) annealed_ = annealed_key(request.settings);
   for (const fs::path& out : e.report.outputs) {
     const std::string ext = out.extension().string();
     if (ext == ".slf") e.slf = out;

@@ -5,6 +5,7 @@
 // the log), and a saved config makes slf-cook's library cook the same bytes.
 #include "slf/editor/session.h"
 
+#include <algorithm>
 #include <fstream>
 #include <atomic>
 #include <future>
@@ -94,6 +95,40 @@ TEST(EditorSession, CeobShowsItsPreviewUntilTheTrainedEncodingReplacesIt) {
     EXPECT_NE(preview_psnr, trained->psnr_eq5_rgb) << "training changed nothing: the test says nothing";
   }
   EXPECT_FALSE(fs::exists(preview_dir)) << "the preview's folder outlived the session";
+}
+
+// The generations whose CEOB preview the worker cooked: their folders stay in the work dir
+// until eight later previews have been replaced (session.h), so each leaves a trace.
+std::vector<std::string> preview_folders(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory() && e.path().filename().string().ends_with("-ceob-preview")) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A change of the error threshold only re-encodes from CEOB's annealing in memory (faster than a
+// preview), so it gets no preview; a change of tau anneals afresh and gets one.
+TEST(EditorSession, OnlyChangesThatAnnealAgainGetAPreview) {
+  Session s(small_session("preview-when", {Method::ceob}));
+  ASSERT_TRUE(settle(s));
+  ASSERT_TRUE(s.failures().empty()) << s.failures()[0].message;
+  const std::vector<std::string> first = preview_folders(s.work_dir());
+  ASSERT_EQ(first.size(), 1u) << "the opening encoding had no preview";
+  cook::CookSettings c = s.settings();
+  c.epsilon = 0.002;
+  ASSERT_FALSE(s.propose(c));
+  ASSERT_TRUE(settle(s));
+  EXPECT_EQ(preview_folders(s.work_dir()), first) << "an error-threshold change was previewed";
+  EXPECT_EQ(s.current(Method::ceob)->encoding.settings.epsilon, 0.002);
+  c.objects[s.objects()[0].name].epsilon = 0.004; // one object's own threshold, as the panel sets it
+  ASSERT_FALSE(s.propose(c));
+  ASSERT_TRUE(settle(s));
+  EXPECT_EQ(preview_folders(s.work_dir()), first) << "an object's error-threshold change was previewed";
+  c.clusters = 3;
+  ASSERT_FALSE(s.propose(c));
+  ASSERT_TRUE(settle(s));
+  EXPECT_EQ(preview_folders(s.work_dir()).size(), 2u) << "a tau change was not previewed";
 }
 
 TEST(EditorSession, WithoutPreviewsCeobShowsOnlyTrainedEncodings) {

@@ -786,7 +786,10 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
   TrainingStart plain = start_from(cluster, picked, no_mean, p, seed);
   result.start = plain.packed;
   if (p.anneal) result.trained = train_pairs(plain, no_mean, p, record, out);
-  if (!may_use_mean) {
+  // The preview (no annealing) is the plain start: the comparison below encodes the cluster two
+  // or three times, which made the editor's preview 0.35 s slower on the Figure 4 scene (2.1 s
+  // after a change of tau, against 1.7 s).
+  if (!may_use_mean || !p.anneal) {
     result.black = p.anneal && result.trained.empty();
     return result;
   }
@@ -814,8 +817,8 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
   }
   result.mean_kept = out.mean_kept = true;
   result.start = centred.packed;
-  result.trained = p.anneal ? train_pairs(centred, mean, p, record, out) : std::vector<float>{};
-  result.black = p.anneal && result.trained.empty(); // all equal to the mean: nothing left to encode
+  result.trained = train_pairs(centred, mean, p, record, out);
+  result.black = result.trained.empty(); // all equal to the mean: nothing left to encode
   return result;
 }
 

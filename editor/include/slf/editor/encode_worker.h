@@ -98,11 +98,13 @@ private:
   void run();
   void cook_one(const Request& request, Method method, bool preview);
   bool superseded(std::uint64_t generation) const; // callers hold mutex_
+  std::string annealed_key(cook::CookSettings settings) const;
 
   WorkerOptions options_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::optional<Request> pending_;
+  std::string annealed_; // the worker thread's: annealed_key of the last trained CEOB encoding
   std::uint64_t latest_ = 0; // the newest generation submitted
   bool running_ = false, stop_ = false;
   WorkerProgress progress_;

@@ -202,21 +202,20 @@ TEST(Ceob, ClusterMeansAreKeptOnlyWhereTheyMeasureBetter) {
   EXPECT_GT(not_kept, 0) << "every dataset kept its mean: the test says nothing";
 }
 
-// The preview compares the plain and the centred starting pairs, training the centred start
-// against the better of the plain start and the plain trained pairs: where training keeps the
-// mean, the preview keeps the same one.
-TEST(Ceob, ThePreviewKeepsTheMeanWhereTrainingDoes) {
+// The preview is the paper's start, without the means' comparison (two or three encodings of
+// the cluster, a fifth of a preview's time): even where training keeps a mean.
+TEST(Ceob, ThePreviewIsThePlainStart) {
   const HrdfPlane p = near_constant_plane(32);
   CodecParams params = small_params();
   params.storage_fp16 = true;
   CeobTrace trained, preview;
-  const TrainedDictionary t = train_ceob(as_set(p), params, 4, &trained, false, /*memo=*/false);
+  train_ceob(as_set(p), params, 4, &trained, false, /*memo=*/false);
+  ASSERT_TRUE(trained.mean_kept) << "training kept no mean here: the test says nothing";
   params.anneal = false;
   const TrainedDictionary v = train_ceob(as_set(p), params, 4, &preview);
-  ASSERT_TRUE(trained.mean_kept);
-  EXPECT_TRUE(preview.mean_kept);
-  const std::size_t m = kM1 * kM2;
-  EXPECT_TRUE(std::equal(t.values.begin(), t.values.begin() + m, v.values.begin())) << "the two stored different means";
+  EXPECT_FALSE(preview.mean_kept);
+  params.cluster_means = false;
+  EXPECT_EQ(train_ceob(as_set(p), params, 4).values, v.values);
 }
 
 TEST(Ceob, FreeEnergyNeverIncreasesWithinATemperature) {

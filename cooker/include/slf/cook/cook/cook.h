@@ -57,6 +57,7 @@ struct ObjectOverrides {
   // (of either kind). Then epsilon (CEOB) or t (the others) is searched, t being the cap. An
   // object with its own epsilon and no target of its own is not searched: it keeps that epsilon.
   std::optional<QualityTarget> target;
+  friend bool operator==(const ObjectOverrides&, const ObjectOverrides&) = default;
 };
 
 struct CookSettings {

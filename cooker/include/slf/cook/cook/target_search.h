@@ -33,6 +33,7 @@ struct QualityTarget {
   // psnr: the object's RGB Eq. 5 PSNR in dB, at least this; bytes: its encoding (the three
   // planes' stored bytes, Codec::byte_cost) at most this.
   double value = 0.0;
+  friend bool operator==(const QualityTarget&, const QualityTarget&) = default;
 };
 
 // "target_psnr" or "budget", the config key and report field of each kind.
