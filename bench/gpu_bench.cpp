@@ -51,7 +51,8 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 // Bytes one decode of an HRDF at LOD `level` fetches, by the GPU layout (slf_layout.h): the
 // info words, per coefficient its packed word and its dictionary texels (a linearly filtered
 // fetch reads a 2x2 footprint of fp16 texels: CEOB one for U and one for V, CPCA and K-SVD one
-// for the atom, SH none: its basis is evaluated), CPCA's mean. Averaged over the asset's HRDFs.
+// for the atom, SH none: its basis is evaluated), CPCA's and CEOB's cluster mean (ceob.glsl
+// fetches it whether or not the cluster keeps one). Averaged over the asset's HRDFs.
 struct FetchModel {
   double texel_decode = 0.0;  // bytes per HRDF decode, texel placement
   double vertex_decode = 0.0; // bytes per HRDF decode, vertex placement
@@ -71,7 +72,8 @@ FetchModel fetch_model(const SlfAsset& asset, int level) {
       double coefficients = 0.0;
       for (std::size_t i = 0; i < e.n(); ++i) coefficients += static_cast<double>(std::min(e.coefficient_count(i), keep));
       const double per = e.method == Method::ceob ? 4 + 2 * kFootprint : e.method == Method::sh ? 4.0 : 4 + kFootprint;
-      bytes += 8.0 + (e.method == Method::cpca ? kFootprint : 0.0) + per * coefficients / static_cast<double>(e.n());
+      const bool mean = e.method == Method::cpca || e.method == Method::ceob;
+      bytes += 8.0 + (mean ? kFootprint : 0.0) + per * coefficients / static_cast<double>(e.n());
     }
     if (o.placement.kind == PlacementKind::texel_grid) {
       texel += (bytes + 4.0) * static_cast<double>(n); // + the lookup texel

@@ -210,7 +210,13 @@ void EncodeWorker::cook_one(const Request& request, Method method, bool preview)
     ++dropped_;
     return;
   }
-  if (method == Method::ceob && !preview) annealed_ = annealed_key(request.settings);
+  // Only a cook that annealed fills the memo: an encoding from the disk cache leaves it as it was.
+  if (method == Method::ceob && !preview) {
+    bool annealed = true;
+    for (const cook::CookObjectReport& o : e.report.objects)
+      for (const auto& enc : o.encodings) annealed &= !enc.cache_hit;
+    annealed_ = annealed ? annealed_key(request.settings) : std::string();
+  }
   for (const fs::path& out : e.report.outputs) {
     const std::string ext = out.extension().string();
     if (ext == ".slf") e.slf = out;

@@ -131,6 +131,25 @@ TEST(EditorSession, OnlyChangesThatAnnealAgainGetAPreview) {
   EXPECT_EQ(preview_folders(s.work_dir()).size(), 2u) << "a tau change was not previewed";
 }
 
+// An encoding from the disk cache was not annealed in this process, so the annealing memo may
+// not hold it: the next error-threshold change is previewed.
+TEST(EditorSession, AfterACachedEncodingAnErrorChangeIsPreviewed) {
+  SessionOptions o = small_session("preview-after-cache", {Method::ceob});
+  {
+    Session first(o);
+    ASSERT_TRUE(settle(first));
+  }
+  Session s(o); // the same work folder: every encoding of the opening comes from its cache
+  ASSERT_TRUE(settle(s));
+  ASSERT_TRUE(s.failures().empty()) << s.failures()[0].message;
+  const std::size_t before = preview_folders(s.work_dir()).size();
+  cook::CookSettings c = s.settings();
+  c.epsilon = 0.002;
+  ASSERT_FALSE(s.propose(c));
+  ASSERT_TRUE(settle(s));
+  EXPECT_EQ(preview_folders(s.work_dir()).size(), before + 1) << "an error change after a cached encoding had no preview";
+}
+
 TEST(EditorSession, WithoutPreviewsCeobShowsOnlyTrainedEncodings) {
   SessionOptions o = small_session("no-preview", {Method::ceob});
   o.ceob_preview = false;

@@ -156,6 +156,9 @@ private:
     if ((p.flags & kPlaneClusterMeans) != 0 && p.method != static_cast<std::uint8_t>(Method::ceob))
       return bad(plane_field::flags, fmt::format("the cluster-means flag on a {} plane (CEOB only)",
                                                  method_traits(static_cast<Method>(p.method)).display_name));
+    if ((p.flags & kPlaneClusterMeans) != 0 && f_.header().minor < 2)
+      return bad(plane_field::flags, fmt::format("the cluster-means flag in a format 1.{} file (it came with 1.2)",
+                                                 f_.header().minor));
     if (p.reserved != 0) return bad(plane_field::reserved, "reserved field is not 0");
     if (p.m1 == 0 || p.m2 == 0 || p.m1 > 4096 || p.m2 > 4096)
       return bad(plane_field::m1, fmt::format("angular resolution {}x{} out of range 1..4096", p.m1, p.m2));

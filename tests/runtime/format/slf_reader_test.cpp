@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The reader against the golden bytes (1.1, and the frozen 1.0 ones) and hostile variants of
+// The reader against the golden bytes (1.2, and the frozen 1.1 and 1.0 ones) and hostile variants of
 // them: truncations, bit flips, lies in counts, offsets and sizes, zstd bombs, unknown features
 // and versions, broken sample lookups.
 #include "slf/format/slf_reader.h"
@@ -430,6 +430,11 @@ TEST(SlfHostile, InconsistentPlaneRecords) {
   auto cb_load = load_asset(cb_file.value());
   ASSERT_FALSE(cb_load);
   EXPECT_NE(cb_load.error().message().find("cluster-means flag on a CPCA plane"), std::string::npos) << cb_load.error().message();
+  // The flag came with 1.2: a file that says it is 1.1 cannot have it.
+  auto old_minor = golden();
+  format::put(std::span(old_minor), format::header_field::minor, std::uint16_t{1});
+  reseal_header(old_minor);
+  EXPECT_EQ(failure(old_minor), id(Diag::bad_plane_info));
   // Y without its means flag: the stored means make its dictionary section too long.
   EXPECT_EQ(failure(patch_plane_info(format::plane_field::flags, std::uint8_t{0})), id(Diag::bad_section_size));
   // Y claims uniform counts, which its total contradicts.

@@ -387,7 +387,7 @@ struct ClusterFits {
   // Error beyond each HRDF's epsilon budget, summed: where t capped an HRDF before its error
   // fell within epsilon (all of the error when epsilon = 0).
   double excess_error = 0.0;
-  double energy = 0.0; // sum of ||H||^2
+  double energy = 0.0; // sum of ||H - mu||^2: what the pairs encode
 };
 
 // `dictionary` holds the mean and k pairs. The fits run on threads over the HRDFs (a cluster is
@@ -632,8 +632,9 @@ StoredFit stored_error(const std::vector<float>& dictionary, const HrdfSet& clus
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const HrdfTarget target = target_of(cluster.hrdf(i), mean, exact, m1, m2);
       const std::vector<ExemplarFit> fits = fit_all(pairs, p.k, target, exact, m1, m2);
-      const ExemplarFit& best = fits[best_fit(fits)];
-      error[i] = exact_error(pairs.data() + pair_size(m1, m2) * best_fit(fits), target, best, best.count, exact, m1, m2);
+      const std::size_t b = best_fit(fits);
+      const ExemplarFit& best = fits[b];
+      error[i] = exact_error(pairs.data() + pair_size(m1, m2) * b, target, best, best.count, exact, m1, m2);
       const double v = best.count == p.t ? best.all.value[best.count - 1] : 0.0;
       last[i] = m * v * v; // Parseval, at the storage scale (codec.h)
     }
@@ -649,7 +650,9 @@ StoredFit stored_error(const std::vector<float>& dictionary, const HrdfSet& clus
 // zero and the rate model says nothing, while the plane's other clusters would put the bytes to
 // better use. Comparing errors alone kept means on clusters of one to four HRDFs of the
 // synthetic Figure 4 sphere (quality_table.csv), where a mean makes a tiny error tinier: 0.00
-// to 0.24 dB for 4.5 % more bytes.
+// to 0.24 dB for 4.5 % more bytes. The rule charges one mean to the cluster that keeps it; the
+// format stores a mean for every cluster of a plane once one keeps one (zeros for the others:
+// format.md, "cluster means"), which this choice, made cluster by cluster, does not see.
 bool mean_pays(const StoredFit& plain, const StoredFit& centred, std::size_t n, std::uint32_t t, int m1, int m2) {
   const double mean_bytes = 2.0 * m1 * m2;
   const double coefficient_bytes = 2.0 + static_cast<double>(format::bits_for(static_cast<std::uint64_t>(m1)) +
@@ -704,6 +707,11 @@ TrainingStart start_from(const HrdfSet& cluster, const std::vector<std::size_t>&
 // where there is nothing to train (the training HRDFs all black: any basis is exact).
 std::vector<float> train_pairs(TrainingStart& start, std::span<const float> mu, const CodecParams& p, bool record,
                                CeobTrace& out) {
+  out.levels = out.sweeps = 0;
+  out.converged = false;
+  out.binariness = 0.0;
+  out.free_energy.clear();
+  out.level.clear();
   const std::size_t count = start.h.size();
   Trainer tr{start.h, start.hf, p.t, start.ex, {}, {}, {}, {}, 0.0};
   tr.s.assign(count, std::vector<SparseS>(p.k));
@@ -720,10 +728,6 @@ std::vector<float> train_pairs(TrainingStart& start, std::span<const float> mu, 
     out.free_energy.push_back(tr.free_energy_exact());
     out.level.push_back(level);
   };
-  out.levels = out.sweeps = 0;
-  out.converged = false;
-  out.free_energy.clear();
-  out.level.clear();
   tr.beta = kBetaStart / mean_energy;
   tr.update_s();
   for (int level = 0; level < kMaxLevels; ++level) {
@@ -864,6 +868,7 @@ TrainedDictionary finish_training(const AnnealedPairs& pairs, const HrdfSet& clu
 // slider, every trial of the target mode's search, a cook listing several objects with the
 // same cluster) finishes from them instead of annealing again. The key is everything anneal()
 // reads (the cluster's values, m1, m2, k, t, the training fraction, the membership tolerance,
+// the preview and cluster-means switches, the storage precision the means' choice measures at,
 // the seed), hashed with XXH3-128; a hit returns exactly what annealing would, so results do
 // not depend on what was cached. Least recently used entries go first past kMemoBytes.
 class AnnealMemo {

@@ -34,8 +34,9 @@ namespace slf::format {
 
 // PNG-style: a non-ASCII first byte, then CR LF, ^Z, LF catch text-mode transfers.
 inline constexpr std::array<std::uint8_t, 8> kMagic{0x89, 'S', 'L', 'F', '\r', '\n', 0x1A, '\n'};
-// A reader rejects any other major version; a newer minor version of the same major only adds
-// optional content (longer header, new section types, optional feature bits) that it skips.
+// A reader rejects any other major version; a newer minor version of the same major adds
+// content an older reader skips (longer header, new section types, optional feature bits) or
+// refuses (required feature bits, plane flags it does not know).
 // 1.1 added the sample lookup section (SectionType::sample_lookup); 1.0 files have none.
 // 1.2 added the plane flag kPlaneClusterMeans, which 1.0 and 1.1 readers refuse (unknown flag).
 inline constexpr std::uint16_t kMajorVersion = 1;
@@ -116,7 +117,7 @@ enum class SectionType : std::uint32_t {
   cluster_map = 4,         // per plane: n cluster ids, packed (cluster_bits)
   exemplars = 5,           // per CEOB plane: n exemplar ids, packed (exemplar_bits)
   coefficient_counts = 6,  // per plane without uniform counts: n counts, packed (count_bits)
-  dictionary = 7,          // per plane: clusters * dictionary_floats fp16 values
+  dictionary = 7,          // per plane: clusters * (dictionary_floats - stored_mean_gap) fp16 values
   coefficient_values = 8,  // per plane: coefficient_total fp16 values, rank-major
   coefficient_indices = 9, // per plane without implicit indices: coefficient_total indices, packed, rank-major
   sample_lookup = 10,      // per object, optional (1.1): lookup_entries() values index + 1, packed (lookup_bits)
