@@ -381,6 +381,52 @@ def sphere_light(name, centre, radius, radiance):
             "extras": {"radius": radius}}
 
 
+def light_nodes(lights):
+    """One node per light of `lights` ((name, centre, radius, radiance) tuples, sphere_light's
+    arguments), light i of the KHR_lights_punctual list on node i of the result."""
+    return [{"name": name, "translation": list(centre), "extensions": {"KHR_lights_punctual": {"light": i}}}
+            for i, (name, centre, _, _) in enumerate(lights)]
+
+
+def camera_node(position, look_at=(0.0, 0.0, 0.0)):
+    """The scenes' camera node (camera 0) at `position` in the x = 0 plane, turned about +X so
+    that it looks down at `look_at` from the front."""
+    half = math.atan2(position[1] - look_at[1], position[2] - look_at[2]) / 2
+    return {"name": "Camera", "camera": 0, "translation": list(position),
+            "rotation": [r6(-math.sin(half)), 0.0, 0.0, r6(math.cos(half))]}
+
+
+def front_camera(yfov_degrees=40.0):
+    """The scenes' perspective camera: 4:3, `yfov_degrees` vertical."""
+    return {"name": "FrontView", "type": "perspective",
+            "perspective": {"yfov": r6(math.radians(yfov_degrees)), "aspectRatio": r6(4.0 / 3.0),
+                            "znear": 0.05, "zfar": 100.0}}
+
+
+def document(w, content, script, scene, nodes, meshes, materials, lights, bin_name,
+             extensions_used=("KHR_lights_punctual",), asset_extras=None):
+    """The glTF document of a content scene: CC0 asset info naming the generator `script` of
+    content/`content`, one scene `scene` of every node, the front camera, the small spherical
+    `lights` (sphere_light's argument tuples), and `w`'s accessors, views and one buffer
+    `bin_name`.bin."""
+    extras = {"slfkit_content": content, **(asset_extras or {}), "units": "metres", "license": "CC0-1.0"}
+    return {
+        "asset": {"version": "2.0", "generator": f"slfkit content/{content}/{os.path.basename(script)}",
+                  "copyright": "slfkit authors, CC0 1.0", "extras": extras},
+        "extensionsUsed": list(extensions_used),
+        "scene": 0,
+        "scenes": [{"name": scene, "nodes": list(range(len(nodes)))}],
+        "nodes": nodes,
+        "meshes": meshes,
+        "materials": materials,
+        "cameras": [front_camera()],
+        "extensions": {"KHR_lights_punctual": {"lights": [sphere_light(*l) for l in lights]}},
+        "accessors": w.accessors,
+        "bufferViews": w.views,
+        "buffers": [{"name": bin_name, "uri": bin_name + ".bin", "byteLength": len(w.bin)}],
+    }
+
+
 def generate(script, name, build):
     """A generator's entry point: build() -> (gltf, bin bytes, meshes), written as <name>.gltf and
     <name>.bin into argv[1], or the folder of `script` (the generator's __file__)."""

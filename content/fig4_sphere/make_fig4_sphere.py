@@ -22,7 +22,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from gltf_gen import Writer, floor_quad, pbr, r6, sphere, sphere_light, write  # noqa: E402
+from gltf_gen import (Writer, camera_node, document, floor_quad, light_nodes, pbr, r6, sphere,  # noqa: E402
+                      write)
 
 BIN = "fig4_sphere"
 ALPHAS = [("0_5", 0.5), ("0_05", 0.05), ("0_005", 0.005)]
@@ -51,31 +52,10 @@ def build():
             {"name": "Sphere", "mesh": 0},
             {"name": "Ground", "mesh": 1, "translation": [0.0, -1.0, 0.0]},
         ]
-        for i, (name, centre, radius, _) in enumerate(LIGHTS):
-            nodes.append({"name": name, "translation": list(centre), "extensions": {"KHR_lights_punctual": {"light": i}}})
         # Front view, slightly from above: at (0, 1.2, 4.8), pitched down towards the centre.
-        pitch = math.atan2(1.2, 4.8) / 2
-        nodes.append({"name": "Camera", "camera": 0, "translation": [0.0, 1.2, 4.8],
-                      "rotation": [r6(-math.sin(pitch)), 0.0, 0.0, r6(math.cos(pitch))]})
-        gltf = {
-            "asset": {"version": "2.0", "generator": "slfkit content/fig4_sphere/make_fig4_sphere.py",
-                      "copyright": "slfkit authors, CC0 1.0",
-                      "extras": {"slfkit_content": "fig4_sphere", "ggx_alpha": alpha, "units": "metres",
-                                 "license": "CC0-1.0"}},
-            "extensionsUsed": ["KHR_lights_punctual"],
-            "scene": 0,
-            "scenes": [{"name": f"Figure4Alpha{tag}", "nodes": list(range(len(nodes)))}],
-            "nodes": nodes,
-            "meshes": meshes,
-            "materials": [material],
-            "cameras": [{"name": "FrontView", "type": "perspective",
-                         "perspective": {"yfov": r6(math.radians(40.0)), "aspectRatio": r6(4.0 / 3.0),
-                                         "znear": 0.05, "zfar": 100.0}}],
-            "extensions": {"KHR_lights_punctual": {"lights": [sphere_light(*l) for l in LIGHTS]}},
-            "accessors": w.accessors,
-            "bufferViews": w.views,
-            "buffers": [{"name": BIN, "uri": BIN + ".bin", "byteLength": len(w.bin)}],
-        }
+        nodes += light_nodes(LIGHTS) + [camera_node((0.0, 1.2, 4.8))]
+        gltf = document(w, "fig4_sphere", __file__, f"Figure4Alpha{tag}", nodes, meshes, [material], LIGHTS, BIN,
+                        asset_extras={"ggx_alpha": alpha})
         scenes.append((f"fig4_alpha_{tag}", gltf, meshes))
     return scenes, bytes(w.bin)
 

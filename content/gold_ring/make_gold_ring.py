@@ -23,12 +23,12 @@ never runs this script; the generated files are committed.
 Usage: python3 make_gold_ring.py [output_folder]   (default: this script's folder)
 """
 
-import math
 import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from gltf_gen import Writer, floor_quad, generate, pbr, r6, sphere_light, torus  # noqa: E402
+from gltf_gen import (Writer, camera_node, document, floor_quad, generate, light_nodes, pbr,  # noqa: E402
+                      torus)
 
 NAME = "gold_ring"
 PLANE = 3.0  # metres on a side, centred under the ring
@@ -60,30 +60,9 @@ def build():
         {"name": "Ring", "mesh": 0, "translation": [0.0, ring_height / 2, 0.0]},
         {"name": "Plane", "mesh": 1},
     ]
-    for i, (name, centre, _, _) in enumerate(LIGHTS):
-        nodes.append({"name": name, "translation": list(centre), "extensions": {"KHR_lights_punctual": {"light": i}}})
     # From the front and above, looking down at the ring: at (0, 1.5, 2.0), pitched down.
-    pitch = math.atan2(1.5, 2.0) / 2
-    nodes.append({"name": "Camera", "camera": 0, "translation": [0.0, 1.5, 2.0],
-                  "rotation": [r6(-math.sin(pitch)), 0.0, 0.0, r6(math.cos(pitch))]})
-    gltf = {
-        "asset": {"version": "2.0", "generator": "slfkit content/gold_ring/make_gold_ring.py",
-                  "copyright": "slfkit authors, CC0 1.0",
-                  "extras": {"slfkit_content": "gold_ring", "units": "metres", "license": "CC0-1.0"}},
-        "extensionsUsed": ["KHR_lights_punctual"],
-        "scene": 0,
-        "scenes": [{"name": "GoldRing", "nodes": list(range(len(nodes)))}],
-        "nodes": nodes,
-        "meshes": meshes,
-        "materials": materials,
-        "cameras": [{"name": "FrontView", "type": "perspective",
-                     "perspective": {"yfov": r6(math.radians(40.0)), "aspectRatio": r6(4.0 / 3.0),
-                                     "znear": 0.05, "zfar": 100.0}}],
-        "extensions": {"KHR_lights_punctual": {"lights": [sphere_light(*l) for l in LIGHTS]}},
-        "accessors": w.accessors,
-        "bufferViews": w.views,
-        "buffers": [{"name": NAME, "uri": NAME + ".bin", "byteLength": len(w.bin)}],
-    }
+    nodes += light_nodes(LIGHTS) + [camera_node((0.0, 1.5, 2.0))]
+    gltf = document(w, NAME, __file__, "GoldRing", nodes, meshes, materials, LIGHTS, NAME)
     return gltf, bytes(w.bin), meshes
 
 

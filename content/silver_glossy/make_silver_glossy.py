@@ -27,13 +27,12 @@ never runs this script; the generated files are committed.
 Usage: python3 make_silver_glossy.py [output_folder]   (default: this script's folder)
 """
 
-import math
 import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from gltf_gen import (Writer, box, floor_quad, generate, pbr, quat_y, r6, sphere,  # noqa: E402
-                      sphere_light, torus)
+from gltf_gen import (Writer, box, camera_node, document, floor_quad, generate, light_nodes,  # noqa: E402
+                      pbr, quat_y, sphere, torus)
 
 NAME = "silver_glossy"
 PLANE = 3.0  # metres on a side, centred under the objects
@@ -82,30 +81,9 @@ def build():
         {"name": "GlossyBox", "mesh": 3, "translation": [-0.3, box_side / 2, 0.4], "rotation": quat_y(30.0)},
         {"name": "Floor", "mesh": 4},
     ]
-    for i, (name, centre, _, _) in enumerate(LIGHTS):
-        nodes.append({"name": name, "translation": list(centre), "extensions": {"KHR_lights_punctual": {"light": i}}})
     # From the front and above, pitched down towards LOOK_AT in the middle of the group.
-    pitch = math.atan2(CAMERA[1] - LOOK_AT[1], CAMERA[2] - LOOK_AT[2]) / 2
-    nodes.append({"name": "Camera", "camera": 0, "translation": list(CAMERA),
-                  "rotation": [r6(-math.sin(pitch)), 0.0, 0.0, r6(math.cos(pitch))]})
-    gltf = {
-        "asset": {"version": "2.0", "generator": "slfkit content/silver_glossy/make_silver_glossy.py",
-                  "copyright": "slfkit authors, CC0 1.0",
-                  "extras": {"slfkit_content": "silver_glossy", "units": "metres", "license": "CC0-1.0"}},
-        "extensionsUsed": ["KHR_lights_punctual"],
-        "scene": 0,
-        "scenes": [{"name": "SilverGlossy", "nodes": list(range(len(nodes)))}],
-        "nodes": nodes,
-        "meshes": meshes,
-        "materials": materials,
-        "cameras": [{"name": "FrontView", "type": "perspective",
-                     "perspective": {"yfov": r6(math.radians(40.0)), "aspectRatio": r6(4.0 / 3.0),
-                                     "znear": 0.05, "zfar": 100.0}}],
-        "extensions": {"KHR_lights_punctual": {"lights": [sphere_light(*l) for l in LIGHTS]}},
-        "accessors": w.accessors,
-        "bufferViews": w.views,
-        "buffers": [{"name": NAME, "uri": NAME + ".bin", "byteLength": len(w.bin)}],
-    }
+    nodes += light_nodes(LIGHTS) + [camera_node(CAMERA, LOOK_AT)]
+    gltf = document(w, NAME, __file__, "SilverGlossy", nodes, meshes, materials, LIGHTS, NAME)
     return gltf, bytes(w.bin), meshes
 
 
