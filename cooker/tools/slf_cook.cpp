@@ -118,6 +118,7 @@ int main(int argc, char** argv) {
   std::uint64_t budget = 0;
   int resolution = 0, spp = 0, lod_levels = 0, threads = 0;
   std::uint64_t seed = 0;
+  std::size_t memory_budget_mb = 0;
   bool quiet = false, chroma = false, no_gltf = false, no_cluster_means = false;
   app.add_option("scene", scene, "Scene (.gltf or .glb)")->required();
   app.add_option("-o,--output", out, "Output folder: <scene>.slf and <scene>.gltf (or .glb)");
@@ -145,6 +146,8 @@ int main(int argc, char** argv) {
   app.add_option("--environment", environment, "Environment: r,g,b radiance or a lat-long .hdr");
   app.add_option("--seed", seed, "Random seed (same seed, same output)");
   app.add_option("--threads", threads, "Worker threads (0: all cores)");
+  app.add_option("--memory-budget", memory_budget_mb,
+                 "MiB of baked data kept in memory; objects beyond it stream from disk (default 1024; 0: all)");
   app.add_option("--cache", cache, "Cache folder: unchanged bakes and encodings are loaded, not redone");
   app.add_option("--report", report_path, "Write the report as JSON");
   app.add_option("--depfile", depfile, "Write a Make depfile listing every file the cook read");
@@ -216,6 +219,7 @@ int main(int argc, char** argv) {
     }
     if (given("--seed")) s.seed = seed;
     if (given("--threads")) s.threads = threads;
+    if (given("--memory-budget")) s.memory_budget_mb = memory_budget_mb;
     if (given("--cache")) s.cache_dir = cache;
     if (given("--no-gltf")) s.write_gltf = false;
     if (given("--quiet")) from_config.quiet = quiet;

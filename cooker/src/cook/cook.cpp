@@ -12,6 +12,7 @@
 
 #include "cluster_cache.h"
 #include "encoding_cache.h"
+#include "raw_slf_store.h"
 #include "slf/cook/trace/embree_scene.h"
 #include "slf/cook/trace/lights.h"
 #include "slf/cook/encode/codec_registry.h"
@@ -126,8 +127,13 @@ struct ObjectWork {
   ObjectSamples samples;
   ObjectSettings settings;
   RawSlfCacheKey raw_key{};
-  RawSlf raw;
-  bool baked = false; // raw is valid
+  bool baked = false; // the store holds its RawSlf
+  // The RawSlf's shape and peak, known while its values are in the store (raw_slf_store.h).
+  std::size_t n = 0;
+  int m1 = 0, m2 = 0;
+  float peak = 1.0f;
+  // The values, while a stage works on the object (Cook::hold).
+  std::shared_ptr<const RawSlf> raw;
   ObjectClusters clusters;
 };
 
@@ -156,6 +162,7 @@ void check_cook_values(const CookSettings& s) {
   in_range("spp", s.bake.incident_samples, 1, kMaxSpp);
   in_range("resolution", s.placement.resolution, kMinPlacementResolution, kMaxPlacementResolution);
   in_range("threads", s.threads, 0, 1024);
+  in_range<std::size_t>("memory_budget_mb", s.memory_budget_mb, 0, kMaxMemoryBudgetMb);
   for (const auto& [name, o] : s.objects) {
     const std::string at = "objects." + name;
     if (o.resolution) in_range(at + ".resolution", *o.resolution, kMinPlacementResolution, kMaxPlacementResolution);
@@ -178,7 +185,8 @@ namespace {
 class Cook {
 public:
   Cook(const CookSettings& settings, const Progress& progress)
-      : s_(settings), progress_(progress), scene_file_(settings.scene.string()), cached_(!settings.cache_dir.empty()) {}
+      : s_(settings), progress_(progress), scene_file_(settings.scene.string()), cached_(!settings.cache_dir.empty()),
+        store_(settings.cache_dir, settings.output_dir, settings.memory_budget_mb << 20) {}
 
   CookReport run() {
     const auto start = Clock::now();
@@ -189,6 +197,8 @@ public:
     cluster();
     encode();
     write();
+    report_.raw_on_disk = store_.on_disk();
+    report_.raw_reads = store_.reads();
     report_.total_seconds = seconds_since(start);
     return std::move(report_);
   }
@@ -301,8 +311,7 @@ private:
       if (cached_) {
         report_.objects[o].bake_cache_entry = raw_slf_cache_path(s_.cache_dir, w.raw_key);
         if (RawSlfCacheLoad hit = load_raw_slf(s_.cache_dir, w.raw_key); hit.slf) {
-          w.raw = std::move(*hit.slf);
-          w.baked = true;
+          keep(o, std::move(*hit.slf), true);
           report_.objects[o].cache_hit = true;
           continue;
         }
@@ -315,28 +324,57 @@ private:
     for (const std::size_t o : to_bake) {
       ObjectWork& w = work_[o];
       const auto object_start = Clock::now();
+      RawSlf raw;
       try {
-        w.raw = bake_slf(geometry, lights, w.samples, w.settings.bake, [&](const ProgressInfo& info) {
+        raw = bake_slf(geometry, lights, w.samples, w.settings.bake, [&](const ProgressInfo& info) {
           return !progress_ || progress_({"bake", w.samples.name, done + info.done, total});
         });
       } catch (const std::invalid_argument& e) {
         object_error(w, e);
       }
       done += w.samples.points.size();
-      w.baked = true;
       ++report_.bakes;
       report_.objects[o].bake_seconds = seconds_since(object_start);
       if (cached_) {
         try {
-          store_raw_slf(s_.cache_dir, w.raw_key, w.raw);
+          store_raw_slf(s_.cache_dir, w.raw_key, raw);
         } catch (const std::exception& e) {
           throw CookError(CookErrorKind::io, s_.cache_dir.string(), "RawSlf cache", e.what());
         }
       }
+      keep(o, std::move(raw), cached_);
     }
     step("bake", "", total, total);
     report_.bake_seconds = seconds_since(t0);
   }
+
+  // Hands object o's RawSlf to the store (in memory within the budget, else on disk).
+  void keep(std::size_t o, RawSlf raw, bool in_cache) {
+    ObjectWork& w = work_[o];
+    w.n = raw.n;
+    w.m1 = raw.planes[0].m1;
+    w.m2 = raw.planes[0].m2;
+    w.peak = raw.peak;
+    try {
+      store_.put(o, w.raw_key, std::move(raw), in_cache);
+    } catch (const std::exception& e) {
+      throw CookError(CookErrorKind::io, s_.output_dir.string(), fmt::format("object '{}'", w.samples.name), e.what());
+    }
+    w.baked = true;
+  }
+
+  // Makes object o's RawSlf available as work_[o].raw (read back from disk where it is not in
+  // memory) until release(o).
+  void hold(std::size_t o) {
+    ObjectWork& w = work_[o];
+    if (w.raw) return;
+    try {
+      w.raw = store_.get(o);
+    } catch (const std::runtime_error& e) {
+      throw CookError(CookErrorKind::io, store_.file_of(o).string(), fmt::format("object '{}'", w.samples.name), e.what());
+    }
+  }
+  void release(std::size_t o) { work_[o].raw.reset(); }
 
   // One job per (baked object, method), each looked up in the encoding cache.
   void plan_encodings() {
@@ -347,10 +385,10 @@ private:
       for (std::size_t m = 0; m < s_.methods.size(); ++m) {
         // An object's own method replaces each listed one; it is encoded once (encode()).
         const Method method = w.settings.method.value_or(s_.methods[m]);
-        Job j{o, m, encode_params(s_, w.settings, method, w.raw.n), {}, std::nullopt, w.settings.target};
+        Job j{o, m, encode_params(s_, w.settings, method, w.n), {}, std::nullopt, w.settings.target};
         if (m == 0 && j.params.clusters != w.settings.clusters)
           report_.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
-                                                 w.samples.name, w.raw.n, w.settings.clusters, j.params.clusters));
+                                                 w.samples.name, w.n, w.settings.clusters, j.params.clusters));
         // A target's trials are looked up one by one as the search reaches them, and an object
         // with its own method is served by its first job (encode()).
         const bool served = j.target || (w.settings.method && m > 0);
@@ -382,17 +420,19 @@ private:
       std::array<std::size_t, 3> sizes{};
       if (cached_) {
         key = detail::cluster_cache_key(w.raw_key, job->params);
-        sizes.fill(w.raw.n); // one id per HRDF, subsampled or not
+        sizes.fill(w.n); // one id per HRDF, subsampled or not
         cached = detail::load_clusters(s_.cache_dir, key, sizes, job->params.clusters);
       }
       if (cached) {
         w.clusters = std::move(*cached);
       } else {
+        hold(o);
         try {
-          w.clusters = cluster_object(w.raw, job->params, [&](int) { step("cluster", w.samples.name, done, total); });
+          w.clusters = cluster_object(*w.raw, job->params, [&](int) { step("cluster", w.samples.name, done, total); });
         } catch (const std::invalid_argument& e) {
           object_error(w, e);
         }
+        release(o);
         ++report_.clusterings;
         if (cached_) {
           try {
@@ -416,7 +456,7 @@ private:
     EncodedObject encoded;
     try {
       // Per plane, a chance to cancel: a large object's encoding takes a while.
-      encoded = encode_object(w.raw, params, w.clusters, [&](int) { step("encode", item, i, jobs_.size()); });
+      encoded = encode_object(*w.raw, params, w.clusters, [&](int) { step("encode", item, i, jobs_.size()); });
     } catch (const std::invalid_argument& e) {
       object_error(w, e);
     } catch (const std::logic_error& e) {
@@ -461,7 +501,7 @@ private:
     std::vector<ObjectEncodeParams> tried;
     bool every_hit = true;
     const auto trial = [&](const ObjectSettings& o) {
-      const ObjectEncodeParams params = encode_params(s_, o, method, w.raw.n);
+      const ObjectEncodeParams params = encode_params(s_, o, method, w.n);
       step("encode", fmt::format("{}, {} trial {}", item, target_key(target.kind), results.size() + 1), i, jobs_.size());
       RawSlfCacheKey key{};
       std::optional<SlfObject> object;
@@ -482,7 +522,7 @@ private:
     };
     TargetSearch search;
     if (method == Method::ceob) {
-      const std::size_t values = static_cast<std::size_t>(w.raw.planes[0].m1) * static_cast<std::size_t>(w.raw.planes[0].m2);
+      const std::size_t values = static_cast<std::size_t>(w.m1) * static_cast<std::size_t>(w.m2);
       search = search_epsilon(target, values, [&](double epsilon) {
         ObjectSettings o = w.settings;
         o.epsilon = epsilon;
@@ -532,7 +572,6 @@ private:
       const std::string item = fmt::format("{} {}", w.samples.name, method_name(method));
       CookObjectReport::Encoding enc;
       enc.method = method;
-      enc.raw_bytes = raw_bytes_fp16(w.raw);
 
       SlfObject object;
       // An object with its own method has the same job for every listed method: the first one's
@@ -549,6 +588,10 @@ private:
         step("encode", item, i + 1, jobs_.size());
         continue;
       }
+      // Jobs come object by object (plan_encodings): each object's RawSlf is held for its jobs.
+      if (i > 0 && jobs_[i - 1].object != j.object) release(jobs_[i - 1].object);
+      hold(j.object);
+      enc.raw_bytes = raw_bytes_fp16(*w.raw);
       if (j.target) {
         object = encode_to_target(j, w, item, i, enc);
       } else if (j.cached) {
@@ -571,12 +614,13 @@ private:
         planes[p] = object.planes[p].encoded;
       }
       enc.rgb = metrics_of(object.rgb);
-      enc.lod = measure_lod_levels(w.raw, planes, s_.lod_levels);
+      enc.lod = measure_lod_levels(*w.raw, planes, s_.lod_levels);
       report_.objects[j.object].encodings.push_back(std::move(enc));
       asset_object_[j.method][j.object] = static_cast<std::uint32_t>(assets_[j.method].objects.size());
       assets_[j.method].objects.push_back(std::move(object));
       step("encode", item, i + 1, jobs_.size());
     }
+    for (ObjectWork& w : work_) w.raw.reset();
     report_.encode_seconds = seconds_since(t0);
   }
 
@@ -653,7 +697,7 @@ private:
             .m2 = static_cast<std::uint32_t>(w.settings.bake.m2),
             .spp = static_cast<std::uint32_t>(w.settings.bake.incident_samples),
             .seed = w.settings.bake.seed,
-            .peak = w.raw.peak};
+            .peak = w.peak};
   }
 
   const CookSettings& s_;
@@ -663,6 +707,7 @@ private:
   CookReport report_;
   Scene scene_;
   std::vector<ObjectWork> work_; // per Scene mesh
+  detail::RawSlfStore store_;    // every baked object's RawSlf
   std::vector<Job> jobs_;
   std::vector<bool> needs_clusters_; // per object
   std::vector<SlfAsset> assets_;     // per method

@@ -34,7 +34,11 @@ std::string cook_report_json(const CookReport& report) {
   j["seconds"] = {{"import", report.import_seconds}, {"place", report.place_seconds}, {"bake", report.bake_seconds},
                   {"cluster", report.cluster_seconds}, {"encode", report.encode_seconds},
                   {"write", report.write_seconds}, {"total", report.total_seconds}};
-  j["work"] = {{"bakes", report.bakes}, {"clusterings", report.clusterings}, {"encodes", report.encodes}};
+  j["work"] = {{"bakes", report.bakes},
+               {"clusterings", report.clusterings},
+               {"encodes", report.encodes},
+               {"raw_on_disk", report.raw_on_disk},
+               {"raw_reads", report.raw_reads}};
   j["warnings"] = report.warnings;
   j["outputs"] = json::array();
   for (const auto& p : report.outputs) j["outputs"].push_back(p.string());

@@ -28,7 +28,7 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
     "method": ["cpca", "sh"], "clusters": 5, "exemplars": 7, "sparsity": [9, 5, 3], "error": 0.01, "train_fraction": 0.25,
     "angular": "16x8", "resolution": 20, "spp": 33, "lod_levels": 3, "chroma_subsample": true,
     "cluster_means": false, "placement": "vertex", "environment": [0.5, 1, 2], "seed": 99, "threads": 2,
-    "cache": "cache", "output": "/abs/out", "report": "r.json", "quiet": true, "target_psnr": 48.5,
+    "memory_budget_mb": 64, "cache": "cache", "output": "/abs/out", "report": "r.json", "quiet": true, "target_psnr": 48.5,
     "objects": {"Floor": {"resolution": 40, "spp": 12, "clusters": 2, "exemplars": 3, "sparsity": 4, "error": 0.5,
                           "budget": 5000, "train_fraction": 0.75, "chroma_subsample": false,
                           "method": "sh"}}
@@ -52,6 +52,7 @@ TEST(CookConfig, EveryKeyReachesItsSetting) {
   EXPECT_EQ(*s.environment->color, glm::vec3(0.5f, 1.0f, 2.0f));
   EXPECT_EQ(s.seed, 99u);
   EXPECT_EQ(s.threads, 2);
+  EXPECT_EQ(s.memory_budget_mb, 64u);
   EXPECT_EQ(s.cache_dir, std::filesystem::path("/cfg/cache")); // relative to the config
   EXPECT_EQ(cli.output, std::filesystem::path("/abs/out"));    // absolute stays
   EXPECT_EQ(cli.report, std::filesystem::path("/cfg/r.json"));

@@ -533,6 +533,88 @@ TEST_F(CookTest, FailuresAndCancelsLeaveExistingOutputsIntact) {
   EXPECT_TRUE(json::parse(bytes_of(scene)).contains("nodes"));
 }
 
+// The spill folders RawSlfStore makes in an output folder (raw_slf_store.h).
+std::vector<fs::path> spill_folders(const fs::path& dir) {
+  std::vector<fs::path> found;
+  if (!fs::exists(dir)) return found;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind(".slf-cook-spill-", 0) == 0) found.push_back(e.path());
+  return found;
+}
+
+TEST_F(CookTest, ObjectsBeyondTheMemoryBudgetStreamFromDiskWithTheSameOutput) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings a = small_settings(scene, dir_ / "a");
+  a.methods = {Method::ceob, Method::cpca};
+  const CookReport ra = cook_scene(a); // the default budget holds this scene
+  EXPECT_EQ(ra.raw_on_disk, 0u);
+  EXPECT_EQ(ra.raw_reads, 0u);
+
+  // No budget, no cache: both objects spill, are read back once to cluster and once for their
+  // two encodings, and the spill folder exists during the cook and is gone after it.
+  CookSettings b = a;
+  b.output_dir = dir_ / "b";
+  b.memory_budget_mb = 0;
+  std::size_t spilled_while_encoding = 0;
+  const CookReport rb = cook_scene(b, [&](const ProgressInfo& p) {
+    if (p.stage == "encode") spilled_while_encoding = std::max(spilled_while_encoding, spill_folders(b.output_dir).size());
+    return true;
+  });
+  EXPECT_EQ(rb.raw_on_disk, 2u);
+  EXPECT_EQ(rb.raw_reads, 4u);
+  EXPECT_EQ(spilled_while_encoding, 1u);
+  EXPECT_TRUE(spill_folders(b.output_dir).empty());
+  for (const char* f : {"scene.ceob.slf", "scene.cpca.slf", "scene.ceob.gltf", "scene.bin"})
+    EXPECT_EQ(bytes_of(dir_ / "a" / f), bytes_of(dir_ / "b" / f)) << f;
+  EXPECT_EQ(json::parse(cook_report_json(rb))["work"]["raw_on_disk"], 2);
+
+  // With a cache the objects stream from their cache entries: nothing is spilled.
+  CookSettings c = b;
+  c.output_dir = dir_ / "c";
+  c.cache_dir = dir_ / "cache";
+  std::size_t spills = 0;
+  const auto count_spills = [&](const ProgressInfo&) {
+    spills += spill_folders(c.output_dir).size();
+    return true;
+  };
+  const CookReport rc = cook_scene(c, count_spills);
+  EXPECT_EQ(rc.raw_on_disk, 2u);
+  EXPECT_EQ(spills, 0u);
+  for (const char* f : {"scene.ceob.slf", "scene.cpca.slf"}) EXPECT_EQ(bytes_of(dir_ / "a" / f), bytes_of(dir_ / "c" / f)) << f;
+
+  // A cancel removes the spill folder too.
+  CookSettings d = b;
+  d.output_dir = dir_ / "d";
+  EXPECT_THROW(cook_scene(d, [](const ProgressInfo& p) { return p.stage != "encode"; }), Cancelled);
+  EXPECT_TRUE(spill_folders(d.output_dir).empty());
+
+  // A cache entry deleted while the cook runs (after its bake stage) is an I/O error naming the
+  // entry and the object, and leaves the outputs as they were.
+  CookSettings e = c;
+  e.sparsity = {4, 2, 2}; // new encodings: the objects must be read back
+  const auto slf_before = bytes_of(c.output_dir / "scene.ceob.slf");
+  try {
+    cook_scene(e, [&](const ProgressInfo& p) {
+      if (p.stage == "cluster")
+        for (const auto& entry : fs::directory_iterator(e.cache_dir))
+          if (entry.path().extension() == ".rawslf") fs::remove(entry.path());
+      return true;
+    });
+    ADD_FAILURE() << "a deleted cache entry went unnoticed";
+  } catch (const CookError& error) {
+    EXPECT_EQ(error.kind(), CookErrorKind::io);
+    EXPECT_EQ(fs::path(error.file()).extension(), ".rawslf") << error.what();
+    EXPECT_NE(error.where().find("object '"), std::string::npos) << error.what();
+    EXPECT_NE(error.what_only().find("reading the object's baked data back failed"), std::string::npos) << error.what();
+  }
+  EXPECT_EQ(bytes_of(c.output_dir / "scene.ceob.slf"), slf_before);
+
+  // The budget is a setting like the others: checked, read from a config.
+  CookSettings huge = a;
+  huge.memory_budget_mb = kMaxMemoryBudgetMb + 1;
+  EXPECT_THROW(check_cook_values(huge), CookError);
+}
+
 TEST(CookDepfile, EscapesLikeMake) {
   EXPECT_EQ(make_depfile("out/a b.slf", {"/x/scene.gltf", "/x/my $dir/t#1.png"}),
             "out/a\\ b.slf: \\\n  /x/scene.gltf \\\n  /x/my\\ $$dir/t\\#1.png\n");

@@ -29,6 +29,7 @@ namespace slf::cook {
 
 // Ranges of the cook's parameters, shared by the flags, the JSON config and cook_scene.
 inline constexpr std::size_t kMaxClusters = 65535;
+inline constexpr std::size_t kMaxMemoryBudgetMb = std::size_t{1} << 24; // 16 TiB
 inline constexpr std::uint32_t kMaxExemplars = 65535;
 inline constexpr std::uint32_t kMaxSparsity = 65536;
 inline constexpr int kMaxAngular = 256;
@@ -94,6 +95,11 @@ struct CookSettings {
   std::filesystem::path config_file; // where these settings came from (messages, dependencies); may be empty
   std::uint64_t seed = 1;
   int threads = 0;
+  // MiB of baked RawSlf (4 bytes a value) kept in memory between the stages; objects beyond it
+  // live on disk (their cache entry, or a spill file in the output folder) and are read back for
+  // each stage, so that a cook needs about this plus its largest object (docs/cook.md, "Memory").
+  // 0 streams every object. Like threads, a machine setting: not written into configs.
+  std::size_t memory_budget_mb = 1024;
   bool write_gltf = true; // also write the scene referencing the asset (docs/cook.md)
 };
 
@@ -157,6 +163,9 @@ struct CookReport {
   // Work done, for the incremental tests and the report: bake_slf, cluster_object and
   // encode_object calls that ran (cache hits do not count).
   std::size_t bakes = 0, clusterings = 0, encodes = 0;
+  // Objects whose RawSlf did not fit the memory budget and streamed from disk, and how many
+  // times one was read back (CookSettings::memory_budget_mb).
+  std::size_t raw_on_disk = 0, raw_reads = 0;
   double import_seconds = 0.0, place_seconds = 0.0, bake_seconds = 0.0, cluster_seconds = 0.0,
          encode_seconds = 0.0, write_seconds = 0.0, total_seconds = 0.0;
 };
