@@ -159,11 +159,7 @@ int info(const std::string& path, bool json) {
       std::size_t layers = 0;
       for (std::size_t i = 0; i < e.n(); ++i) layers = std::max(layers, e.coefficient_count(i));
       std::size_t means = 0; // CEOB clusters encoded less their mean (docs/codecs.md, "Cluster means")
-      if (e.method == Method::ceob)
-        for (std::size_t c = 0; c < e.clusters(); ++c) {
-          const float* mean = e.cluster_dictionary(c);
-          means += std::any_of(mean, mean + e.hrdf_size(), [](float v) { return v != 0.0f; });
-        }
+      for (std::size_t c = 0; c < e.clusters(); ++c) means += cluster_has_mean(e, c);
       jo["planes"].push_back({{"plane", kPlaneNames[p]},
                               {"method", method_name(e.method)},
                               {"n", e.n()},

@@ -37,17 +37,17 @@ void prepare_dictionary(const EncodedPlane& e, PreparedPlane& out) {
     out.b_layers = static_cast<int>(clusters * k);
     out.dict_a.assign(width * height * (clusters * k + clusters), half(0.0f));
     out.dict_b.resize(static_cast<std::size_t>(m2) * m2 * clusters * k);
-    const std::size_t pair = static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2;
+    const CeobLayout layout{m1, m2};
     for (std::size_t c = 0; c < clusters; ++c) {
       const float* mean = e.cluster_dictionary(c);
       for (std::size_t a = 0; a < k; ++a) {
-        const float* base = mean + m + a * pair;
+        const float* base = mean + layout.pair_offset(a);
         const std::size_t layer = c * k + a;
         for (std::size_t row = 0; row < height; ++row)
           for (std::size_t r = 0; r < static_cast<std::size_t>(m1); ++r) // row-major U(xi1, r)
             out.dict_a[(layer * height + row) * width + r] = half(base[row * m1 + r]);
         for (std::size_t j = 0; j < static_cast<std::size_t>(m2) * m2; ++j)
-          out.dict_b[layer * m2 * m2 + j] = half(base[static_cast<std::size_t>(m1) * m1 + j]);
+          out.dict_b[layer * m2 * m2 + j] = half(base[layout.u_floats() + j]);
       }
       const std::size_t layer = clusters * k + c;
       for (std::size_t row = 0; row < height; ++row)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "slf/core/encoded_plane.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -16,15 +17,18 @@ std::size_t dictionary_size(Method method, int m1, int m2, std::uint32_t atoms) 
   return method_traits(method).dictionary_floats(m1, m2, atoms);
 }
 
+bool cluster_has_mean(const EncodedPlane& p, std::size_t c) {
+  if (p.method != Method::ceob || c >= p.clusters()) return false;
+  const std::size_t m = CeobLayout{p.m1, p.m2}.mean_floats();
+  const std::uint64_t begin = p.dictionary_offset[c];
+  if (begin + m > p.dictionary.size()) return false; // not a valid plane: validate() says why
+  const float* mean = p.dictionary.data() + begin;
+  return std::any_of(mean, mean + m, [](float v) { return v != 0.0f; });
+}
+
 bool has_cluster_means(const EncodedPlane& p) {
-  if (p.method != Method::ceob) return false;
-  const std::size_t m = p.hrdf_size();
-  for (std::size_t c = 0; c < p.clusters(); ++c) {
-    const std::uint64_t begin = p.dictionary_offset[c];
-    if (begin + m > p.dictionary.size()) return false; // not a valid plane: validate() says why
-    for (std::size_t j = 0; j < m; ++j)
-      if (p.dictionary[begin + j] != 0.0f) return true;
-  }
+  for (std::size_t c = 0; c < p.clusters(); ++c)
+    if (cluster_has_mean(p, c)) return true;
   return false;
 }
 

@@ -10,10 +10,7 @@
 namespace slf {
 namespace {
 
-std::size_t ceob_floats(int m1, int m2, std::uint32_t atoms) {
-  const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
-  return m + atoms * (static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2); // the mean, then k pairs (U, V)
-}
+std::size_t ceob_floats(int m1, int m2, std::uint32_t atoms) { return CeobLayout{m1, m2}.floats(atoms); }
 std::size_t cpca_floats(int m1, int m2, std::uint32_t atoms) {
   const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
   return m + m * atoms; // the mean, then V

@@ -17,10 +17,10 @@ struct ExemplarView {
 };
 
 ExemplarView exemplar(const EncodedPlane& p, std::size_t i) {
-  const std::size_t pair = static_cast<std::size_t>(p.m1) * p.m1 + static_cast<std::size_t>(p.m2) * p.m2;
+  const CeobLayout layout{p.m1, p.m2};
   const float* mean = p.cluster_dictionary(p.cluster_of[i]);
-  const float* base = mean + p.hrdf_size() + pair * p.exemplar_of[i];
-  return {mean, base, base + static_cast<std::size_t>(p.m1) * p.m1};
+  const float* u = mean + layout.pair_offset(p.exemplar_of[i]);
+  return {mean, u, u + layout.u_floats()};
 }
 
 } // namespace

@@ -24,6 +24,7 @@
 
 #include "slf/cook/cluster/kmeans.h"
 #include "slf/cook/common/random.h"
+#include "slf/core/encoded_plane.h"
 #include "slf/format/slf_format.h"
 
 namespace slf::cook {
@@ -274,7 +275,7 @@ std::vector<float> pack_dictionary(std::span<const float> mean, const std::vecto
   return out;
 }
 
-std::size_t pair_size(int m1, int m2) { return static_cast<std::size_t>(m1) * m1 + static_cast<std::size_t>(m2) * m2; }
+std::size_t pair_size(int m1, int m2) { return CeobLayout{m1, m2}.pair_floats(); }
 
 // An HRDF's fit to one stored exemplar pair: the sparsest prefix of its coefficients (in
 // descending magnitude) whose dropped energy fits the budget, at most t long.
@@ -301,15 +302,15 @@ HrdfTarget target_of(std::span<const float> hrdf, std::span<const float> mean, c
 
 // A dictionary's parts (encoded_plane.h): the mean (m values), then the pairs.
 std::span<const float> mean_of(std::span<const float> dictionary, int m1, int m2) {
-  return dictionary.first(static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2));
+  return dictionary.first(CeobLayout{m1, m2}.mean_floats());
 }
 std::span<const float> pairs_of(std::span<const float> dictionary, int m1, int m2) {
-  return dictionary.subspan(static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2));
+  return dictionary.subspan(CeobLayout{m1, m2}.mean_floats());
 }
 
 ExemplarFit fit_exemplar(const float* pair, const HrdfTarget& target, const CodecParams& p, int m1, int m2) {
   const Eigen::Map<const RowMatrixF> u(pair, m1, m1);
-  const Eigen::Map<const RowMatrixF> v(pair + static_cast<std::size_t>(m1) * m1, m2, m2);
+  const Eigen::Map<const RowMatrixF> v(pair + CeobLayout{m1, m2}.u_floats(), m2, m2);
   const auto m = static_cast<float>(m1 * m2);
   // S = U^T H V with U, V orthonormal; the stored pair is scaled by sqrt(m1), sqrt(m2), so
   // its projection is m S and the stored coefficient S / sqrt(m) is that divided by m.
@@ -341,7 +342,7 @@ float stored_value(double v, const CodecParams& p) {
 double exact_error(const float* pair, const HrdfTarget& target, const ExemplarFit& fit, std::size_t count,
                    const CodecParams& p, int m1, int m2) {
   const Eigen::Map<const RowMatrixF> u(pair, m1, m1);
-  const Eigen::Map<const RowMatrixF> v(pair + static_cast<std::size_t>(m1) * m1, m2, m2);
+  const Eigen::Map<const RowMatrixF> v(pair + CeobLayout{m1, m2}.u_floats(), m2, m2);
   Matrix residual = target.h.cast<double>();
   for (std::size_t j = 0; j < count; ++j)
     residual.noalias() -= static_cast<double>(stored_value(fit.all.value[j], p)) * u.col(fit.all.row[j]).cast<double>() *
@@ -467,13 +468,13 @@ TrainedDictionary order_by_use(const std::vector<float>& dictionary, const Clust
   out.useful = static_cast<std::uint32_t>(std::max<std::size_t>(order.size(), 1));
   for (std::size_t a = 0; a < k; ++a)
     if (!taken[a]) order.push_back(a);
-  const std::size_t pair = pair_size(m1, m2);
-  const auto m = static_cast<std::ptrdiff_t>(m1) * m2;
+  const CeobLayout layout{m1, m2};
+  const auto pair = static_cast<std::ptrdiff_t>(layout.pair_floats());
   out.values.resize(dictionary.size());
-  std::copy_n(dictionary.begin(), m, out.values.begin()); // the mean
+  std::copy_n(dictionary.begin(), layout.mean_floats(), out.values.begin()); // the mean
   for (std::size_t slot = 0; slot < k; ++slot)
-    std::copy_n(dictionary.begin() + m + static_cast<std::ptrdiff_t>(order[slot] * pair), pair,
-                out.values.begin() + m + static_cast<std::ptrdiff_t>(slot * pair));
+    std::copy_n(dictionary.begin() + static_cast<std::ptrdiff_t>(layout.pair_offset(order[slot])), pair,
+                out.values.begin() + static_cast<std::ptrdiff_t>(layout.pair_offset(slot)));
   return out;
 }
 
@@ -515,17 +516,17 @@ public:
   std::vector<float> keep_atoms(std::span<const float> dictionary, const CodecParams& p, int m1, int m2,
                                 std::uint32_t count) const override {
     // The mean, then the pairs, contiguous.
-    const std::size_t floats = static_cast<std::size_t>(m1) * m2 + pair_size(m1, m2) * std::min(count, p.k);
+    const std::size_t floats = CeobLayout{m1, m2}.floats(std::min(count, p.k));
     return {dictionary.begin(), dictionary.begin() + static_cast<std::ptrdiff_t>(floats)};
   }
 
   HrdfCode encode(std::span<const float> dictionary, std::span<const float> hrdf, const CodecParams& p, int m1,
                   int m2) const override {
-    const std::size_t m = static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2);
-    const std::size_t pair = pair_size(m1, m2);
-    if (hrdf.size() != m || dictionary.size() != m + pair * p.k)
+    const CeobLayout layout{m1, m2};
+    const std::size_t m = layout.mean_floats(), pair = layout.pair_floats();
+    if (hrdf.size() != m || dictionary.size() != layout.floats(p.k))
       throw std::invalid_argument(fmt::format("CEOB: encode got {} values and a {}-float dictionary, expected {} and {}",
-                                              hrdf.size(), dictionary.size(), m, m + pair * p.k));
+                                              hrdf.size(), dictionary.size(), m, layout.floats(p.k)));
     const HrdfTarget target = target_of(hrdf, mean_of(dictionary, m1, m2), p, m1, m2);
     dictionary = pairs_of(dictionary, m1, m2);
     std::vector<ExemplarFit> fits = fit_all(dictionary, p.k, target, p, m1, m2);
@@ -568,7 +569,7 @@ private:
   static std::size_t verify_budget(const float* pair, const HrdfTarget& target, const ExemplarFit& fit, std::size_t count,
                                    const CodecParams& p, int m1, int m2) {
     const Eigen::Map<const RowMatrixF> u(pair, m1, m1);
-    const Eigen::Map<const RowMatrixF> v(pair + static_cast<std::size_t>(m1) * m1, m2, m2);
+    const Eigen::Map<const RowMatrixF> v(pair + CeobLayout{m1, m2}.u_floats(), m2, m2);
     Matrix residual = target.h.cast<double>();
     const auto subtract = [&](std::size_t j) {
       residual.noalias() -= static_cast<double>(stored_value(fit.all.value[j], p)) * u.col(fit.all.row[j]).cast<double>() *

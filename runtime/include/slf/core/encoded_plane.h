@@ -78,9 +78,24 @@ struct EncodedPlane {
   }
 };
 
+// Where the parts of one CEOB cluster dictionary are (layout above), in floats from its start:
+// the one place that arithmetic lives, for the codec, the decoders, the GPU layout and the tools.
+struct CeobLayout {
+  int m1 = 0, m2 = 0;
+  std::size_t mean_floats() const { return static_cast<std::size_t>(m1) * static_cast<std::size_t>(m2); }
+  std::size_t u_floats() const { return static_cast<std::size_t>(m1) * static_cast<std::size_t>(m1); }
+  std::size_t v_floats() const { return static_cast<std::size_t>(m2) * static_cast<std::size_t>(m2); }
+  std::size_t pair_floats() const { return u_floats() + v_floats(); }
+  std::size_t pair_offset(std::size_t a) const { return mean_floats() + a * pair_floats(); } // U of pair a; V follows
+  std::size_t floats(std::size_t pairs) const { return pair_offset(pairs); }                 // the mean and `pairs` pairs
+};
+
 // Dictionary floats one cluster needs for `method` at this resolution and atom count.
 std::size_t dictionary_size(Method method, int m1, int m2, std::uint32_t atoms);
 
+// CEOB: whether cluster c's mean is non-zero (the codec kept one: docs/codecs.md, "Cluster
+// means"); false for other methods and for a cluster whose dictionary is too short to hold one.
+bool cluster_has_mean(const EncodedPlane& plane, std::size_t c);
 // CEOB: whether any cluster's mean is non-zero (the .slf format stores the means only then).
 bool has_cluster_means(const EncodedPlane& plane);
 
