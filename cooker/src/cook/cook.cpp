@@ -16,6 +16,7 @@
 #include "slf/cook/trace/embree_scene.h"
 #include "slf/cook/trace/lights.h"
 #include "slf/cook/encode/codec_registry.h"
+#include "slf/cook/encode/codecs/ceob.h"
 #include "slf/cook/cook/cooked_gltf.h"
 #include "slf/cook/bake/raw_slf_cache.h"
 #include "slf/cook/write/slf_writer.h"
@@ -562,6 +563,15 @@ private:
   // measured per LOD level, and added to its method's asset.
   void encode() {
     const auto t0 = Clock::now();
+    // CEOB's annealed pairs are kept in the cache too, for later cooks and editor sessions (ceob.h).
+    struct AnnealDirectory {
+      std::filesystem::path previous;
+      explicit AnnealDirectory(std::filesystem::path dir) : previous(set_ceob_anneal_directory(std::move(dir))) {}
+      ~AnnealDirectory() { set_ceob_anneal_directory(std::move(previous)); }
+      AnnealDirectory(const AnnealDirectory&) = delete;
+      AnnealDirectory& operator=(const AnnealDirectory&) = delete;
+    } anneal_directory(cached_ ? s_.cache_dir : std::filesystem::path());
+    const CeobMemoStats memo_before = ceob_memo_stats();
     assets_.assign(s_.methods.size(), SlfAsset{});
     asset_object_.assign(s_.methods.size(), std::vector<std::uint32_t>(work_.size(), 0));
     step("encode", "", 0, jobs_.size());
@@ -621,6 +631,14 @@ private:
       step("encode", item, i + 1, jobs_.size());
     }
     for (ObjectWork& w : work_) w.raw.reset();
+    const CeobMemoStats memo = ceob_memo_stats();
+    report_.ceob_anneals = memo.anneals - memo_before.anneals;
+    report_.ceob_anneal_hits = (memo.memory_hits - memo_before.memory_hits) + (memo.disk_hits - memo_before.disk_hits);
+    report_.ceob_anneal_disk_hits = memo.disk_hits - memo_before.disk_hits;
+    if (const std::size_t failed = memo.disk_write_failures - memo_before.disk_write_failures; failed > 0)
+      report_.warnings.push_back(fmt::format("{} CEOB annealing entries could not be written to the cache ({}); a later cook "
+                                             "anneals those clusters again",
+                                             failed, memo.first_write_failure));
     report_.encode_seconds = seconds_since(t0);
   }
 

@@ -38,7 +38,10 @@ std::string cook_report_json(const CookReport& report) {
                {"clusterings", report.clusterings},
                {"encodes", report.encodes},
                {"raw_on_disk", report.raw_on_disk},
-               {"raw_reads", report.raw_reads}};
+               {"raw_reads", report.raw_reads},
+               {"ceob_anneals", report.ceob_anneals},
+               {"ceob_anneal_hits", report.ceob_anneal_hits},
+               {"ceob_anneal_disk_hits", report.ceob_anneal_disk_hits}};
   j["warnings"] = report.warnings;
   j["outputs"] = json::array();
   for (const auto& p : report.outputs) j["outputs"].push_back(p.string());

@@ -5,6 +5,7 @@
 // change (counted, not timed); the cooked glTF references the asset and keeps the input's
 // names, extras and unknown extensions; failures and cancels leave existing outputs intact.
 #include "slf/cook/cook/cook.h"
+#include "slf/cook/encode/codecs/ceob.h"
 
 #include <algorithm>
 #include <fstream>
@@ -613,6 +614,37 @@ TEST_F(CookTest, ObjectsBeyondTheMemoryBudgetStreamFromDiskWithTheSameOutput) {
   CookSettings huge = a;
   huge.memory_budget_mb = kMaxMemoryBudgetMb + 1;
   EXPECT_THROW(check_cook_values(huge), CookError);
+}
+
+// CEOB's annealed pairs persist in the cache folder (ceob.h): a later cook (another process:
+// the memory memo cleared) that changes only epsilon anneals nothing, and gives the bytes a cook
+// without any cache gives.
+TEST_F(CookTest, CeobAnnealingPersistsInTheCacheForLaterCooks) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings a = small_settings(scene, dir_ / "a");
+  a.cache_dir = dir_ / "cache";
+  clear_ceob_memo();
+  const CookReport ra = cook_scene(a);
+  EXPECT_GT(ra.ceob_anneals, 0u);
+  EXPECT_EQ(ra.ceob_anneal_disk_hits, 0u);
+  EXPECT_TRUE(set_ceob_anneal_directory({}).empty()) << "the cook left its cache folder set";
+
+  clear_ceob_memo();
+  CookSettings b = a;
+  b.output_dir = dir_ / "b";
+  b.epsilon = 0.01;
+  const CookReport rb = cook_scene(b);
+  EXPECT_EQ(rb.ceob_anneals, 0u);
+  EXPECT_EQ(rb.ceob_anneal_disk_hits, ra.ceob_anneals);
+  EXPECT_EQ(json::parse(cook_report_json(rb))["work"]["ceob_anneal_disk_hits"], ra.ceob_anneals);
+
+  clear_ceob_memo();
+  CookSettings c = b;
+  c.output_dir = dir_ / "c";
+  c.cache_dir.clear();
+  const CookReport rc = cook_scene(c);
+  EXPECT_EQ(rc.ceob_anneals, ra.ceob_anneals);
+  EXPECT_EQ(bytes_of(dir_ / "b" / "scene.slf"), bytes_of(dir_ / "c" / "scene.slf"));
 }
 
 TEST(CookDepfile, EscapesLikeMake) {

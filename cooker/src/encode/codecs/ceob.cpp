@@ -4,7 +4,11 @@
 #include "slf/cook/encode/codecs/ceob.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
 #include <functional>
 #include <limits>
 #include <list>
@@ -26,6 +30,7 @@
 #include "slf/cook/common/random.h"
 #include "slf/core/encoded_plane.h"
 #include "slf/format/slf_format.h"
+#include "ceob_anneal_file.h"
 
 namespace slf::cook {
 namespace {
@@ -592,17 +597,7 @@ std::size_t ceob_training_size(std::size_t nc, const CodecParams& params) {
 
 namespace {
 
-// What annealing produced for one cluster, before epsilon enters: the singular-basis start and
-// the trained pairs, both packed (pack_dictionary), and the trace. Epsilon (and the peak that
-// makes it absolute) only decide which of the two encodes the cluster better and how the pairs
-// are ordered by use (finish_training), so every epsilon shares one annealing.
-struct AnnealedPairs {
-  std::vector<float> start, trained; // each the mean, then the pairs
-  bool black = false;     // nothing left to encode (all black, or all equal to the mean): start only
-  bool mean_kept = false; // the pairs encode the HRDFs less the cluster mean
-  CeobTrace trace;
-  std::size_t bytes() const { return (start.size() + trained.size()) * sizeof(float) + sizeof(AnnealedPairs); }
-};
+using detail::AnnealedPairs; // ceob_anneal_file.h
 
 // How a dictionary encodes a cluster as it will be stored (stored_error).
 struct StoredFit {
@@ -870,11 +865,16 @@ TrainedDictionary finish_training(const AnnealedPairs& pairs, const HrdfSet& clu
 // same cluster) finishes from them instead of annealing again. The key is everything anneal()
 // reads (the cluster's values, m1, m2, k, t, the training fraction, the membership tolerance,
 // the preview and cluster-means switches, the storage precision the means' choice measures at,
-// the seed), hashed with XXH3-128; a hit returns exactly what annealing would, so results do
-// not depend on what was cached. Least recently used entries go first past kMemoBytes.
+// the seed) and kAnnealVersion, hashed with XXH3-128; a hit returns exactly what annealing
+// would, so results do not depend on what was cached. Least recently used entries go first past
+// kMemoBytes. With a directory set (set_ceob_anneal_directory), entries are also kept on disk
+// (ceob_anneal_file.h), for later processes.
 class AnnealMemo {
 public:
   static constexpr std::size_t kMemoBytes = std::size_t{256} << 20;
+  // Bump when annealing (or anything it calls) changes what it computes: entries on disk
+  // outlive the build that wrote them.
+  static constexpr std::uint32_t kAnnealVersion = 1;
 
   struct Key {
     XXH128_hash_t hash;
@@ -886,6 +886,7 @@ public:
     if (!state) throw std::bad_alloc();
     XXH3_128bits_reset(state);
     const auto feed = [&](const auto& v) { XXH3_128bits_update(state, &v, sizeof(v)); };
+    feed(kAnnealVersion);
     feed(std::int32_t{cluster.m1});
     feed(std::int32_t{cluster.m2});
     feed(std::uint64_t{cluster.count()});
@@ -930,10 +931,39 @@ public:
     return memo;
   }
 
+  void clear() {
+    const std::lock_guard lock(mutex_);
+    entries_.clear();
+    bytes_ = 0;
+  }
+
+  void set_directory(std::filesystem::path dir) {
+    const std::lock_guard lock(mutex_);
+    directory_ = std::move(dir);
+  }
+  std::filesystem::path directory() {
+    const std::lock_guard lock(mutex_);
+    return directory_;
+  }
+
+  // Counted for the tests and the cook's report (ceob.h, CeobMemoStats).
+  std::atomic<std::size_t> memory_hits{0}, disk_hits{0}, anneals{0}, disk_writes{0}, disk_write_failures{0};
+  std::string first_write_failure() {
+    const std::lock_guard lock(mutex_);
+    return first_write_failure_;
+  }
+  void note_write_failure(const std::string& what) {
+    ++disk_write_failures;
+    const std::lock_guard lock(mutex_);
+    if (first_write_failure_.empty()) first_write_failure_ = what;
+  }
+
 private:
   std::mutex mutex_;
   std::list<std::pair<Key, std::shared_ptr<const AnnealedPairs>>> entries_; // most recent first
   std::size_t bytes_ = 0;
+  std::filesystem::path directory_;
+  std::string first_write_failure_;
 };
 
 } // namespace
@@ -951,13 +981,49 @@ TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::
   AnnealMemo& cache = AnnealMemo::instance();
   const AnnealMemo::Key key = AnnealMemo::key_of(cluster, p, seed);
   std::shared_ptr<const AnnealedPairs> pairs = cache.find(key);
+  const std::filesystem::path dir = pairs ? std::filesystem::path() : cache.directory();
+  if (pairs) {
+    ++cache.memory_hits;
+  } else if (!dir.empty()) {
+    if (std::optional<AnnealedPairs> loaded = detail::load_annealed(dir, key.hash, CeobLayout{cluster.m1, cluster.m2}.floats(p.k))) {
+      pairs = std::make_shared<const AnnealedPairs>(std::move(*loaded));
+      ++cache.disk_hits;
+      cache.store(key, pairs);
+    }
+  }
   if (!pairs) {
     pairs = std::make_shared<const AnnealedPairs>(anneal(cluster, p, seed, false));
+    ++cache.anneals;
     cache.store(key, pairs);
+    if (!dir.empty()) {
+      // A cache that cannot be written costs the next process time, not this encoding: counted
+      // and reported (the cook warns), not thrown through the encoder.
+      try {
+        detail::store_annealed(dir, key.hash, *pairs);
+        ++cache.disk_writes;
+      } catch (const std::exception& e) {
+        cache.note_write_failure(e.what());
+      }
+    }
   }
   out = pairs->trace;
   return finish_training(*pairs, cluster, p, out);
 }
+
+std::filesystem::path set_ceob_anneal_directory(std::filesystem::path dir) {
+  AnnealMemo& memo = AnnealMemo::instance();
+  std::filesystem::path previous = memo.directory();
+  memo.set_directory(std::move(dir));
+  return previous;
+}
+
+CeobMemoStats ceob_memo_stats() {
+  AnnealMemo& memo = AnnealMemo::instance();
+  return {memo.memory_hits.load(), memo.disk_hits.load(), memo.anneals.load(), memo.disk_writes.load(),
+          memo.disk_write_failures.load(), memo.first_write_failure()};
+}
+
+void clear_ceob_memo() { AnnealMemo::instance().clear(); }
 
 const Codec& ceob_codec() {
   static const CeobCodec codec;
