@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
+#include <new>
 #include <span>
 #include <stdexcept>
 #include <system_error>
@@ -186,8 +188,11 @@ void store_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key, 
       throw std::invalid_argument("store_raw_slf: '" + slf.name + "': a plane does not hold n * m1 * m2 values");
   if (slf.name.size() > kMaxName) throw std::invalid_argument("store_raw_slf: name longer than 4096 bytes");
 
+  // The header and name are assembled here; the planes go from the RawSlf to the file, hashed
+  // as they go (a copy of the whole entry would double a large object's memory: docs/cook.md,
+  // "Memory").
   std::vector<unsigned char> out;
-  out.reserve(kHeaderSize + slf.name.size() + 3 * values * sizeof(float) + 8);
+  out.reserve(kHeaderSize + slf.name.size());
   out.insert(out.end(), kMagic.begin(), kMagic.end());
   put(out, kRawSlfCacheVersion);
   put(out, static_cast<std::uint32_t>(slf.m1));
@@ -197,18 +202,29 @@ void store_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key, 
   put(out, slf.peak);
   put(out, std::uint32_t{0});
   out.insert(out.end(), slf.name.begin(), slf.name.end());
-  for (const HrdfPlane& p : slf.planes) {
-    const auto* b = reinterpret_cast<const unsigned char*>(p.values.data());
-    out.insert(out.end(), b, b + p.values.size() * sizeof(float));
-  }
-  put(out, static_cast<std::uint64_t>(XXH3_64bits(out.data(), out.size())));
 
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   // Staged like every output (unique temporary, fsync, rename): concurrent cooks of the same
   // object never see a half entry, and the last complete one wins.
+  const std::filesystem::path target = raw_slf_cache_path(dir, key);
   try {
-    write_file_atomically(raw_slf_cache_path(dir, key), std::as_bytes(std::span(out)));
+    write_file_atomically(target, [&](const std::filesystem::path& temporary) {
+      std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), XXH3_freeState);
+      if (!state) throw std::bad_alloc();
+      XXH3_64bits_reset(state.get());
+      std::ofstream file(temporary, std::ios::binary);
+      const auto write = [&](const void* data, std::size_t bytes) {
+        XXH3_64bits_update(state.get(), data, bytes);
+        file.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
+      };
+      write(out.data(), out.size());
+      for (const HrdfPlane& p : slf.planes) write(p.values.data(), p.values.size() * sizeof(float));
+      const std::uint64_t sum = XXH3_64bits_digest(state.get());
+      file.write(reinterpret_cast<const char*>(&sum), sizeof sum);
+      file.close();
+      if (!file) throw std::runtime_error(target.string() + ": cannot write the entry (disk full?)");
+    });
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string("store_raw_slf: ") + e.what());
   }
@@ -243,20 +259,26 @@ RawSlfCacheLoad load_raw_slf_file(const std::filesystem::path& path) {
   if (size < fixed || (size - fixed) % per_hrdf != 0 || (size - fixed) / per_hrdf != n)
     return miss("size " + std::to_string(size) + " does not match the header (truncated or oversized)");
 
-  in.resize(static_cast<std::size_t>(size));
-  if (!f.read(reinterpret_cast<char*>(in.data() + kHeaderSize), static_cast<std::streamsize>(size - kHeaderSize)))
-    return miss("cannot read the data");
-  const std::size_t body = static_cast<std::size_t>(size) - 8;
-  if (get<std::uint64_t>(in, body) != XXH3_64bits(in.data(), body)) return miss("checksum mismatch (corrupt)");
-
+  // The planes are read straight into the RawSlf and hashed as they come (no copy of the whole
+  // entry: docs/cook.md, "Memory").
+  in.resize(kHeaderSize + name_len);
+  if (!f.read(reinterpret_cast<char*>(in.data() + kHeaderSize), static_cast<std::streamsize>(name_len)))
+    return miss("cannot read the name");
+  std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), XXH3_freeState);
+  if (!state) throw std::bad_alloc();
+  XXH3_64bits_reset(state.get());
+  XXH3_64bits_update(state.get(), in.data(), in.size());
   RawSlf slf = make_raw_slf(static_cast<std::size_t>(n), static_cast<int>(m1), static_cast<int>(m2));
   slf.name.assign(reinterpret_cast<const char*>(in.data() + kHeaderSize), name_len);
   slf.peak = get<float>(in, 32);
-  std::size_t at = kHeaderSize + name_len;
   for (HrdfPlane& p : slf.planes) {
-    std::memcpy(p.values.data(), in.data() + at, p.values.size() * sizeof(float));
-    at += p.values.size() * sizeof(float);
+    const std::size_t bytes = p.values.size() * sizeof(float);
+    if (!f.read(reinterpret_cast<char*>(p.values.data()), static_cast<std::streamsize>(bytes))) return miss("cannot read the data");
+    XXH3_64bits_update(state.get(), p.values.data(), bytes);
   }
+  std::uint64_t sum = 0;
+  if (!f.read(reinterpret_cast<char*>(&sum), sizeof sum)) return miss("cannot read the checksum");
+  if (sum != XXH3_64bits_digest(state.get())) return miss("checksum mismatch (corrupt)");
   return {std::move(slf), {}};
 }
 

@@ -19,6 +19,9 @@ RawSlfStore::~RawSlfStore() {
   if (spill_dir_.empty()) return;
   std::error_code ec; // a destructor: a folder that cannot be removed stays, named nowhere else
   fs::remove_all(spill_dir_, ec);
+  // An output folder made only to hold the spill folder goes too (a cook that failed before
+  // writing leaves no trace); one with anything else in it stays.
+  if (created_parent_ && fs::is_empty(spill_parent_, ec)) fs::remove(spill_parent_, ec);
 }
 
 std::size_t RawSlfStore::bytes_of(const RawSlf& raw) {
@@ -45,6 +48,7 @@ void RawSlfStore::put(std::size_t object, const RawSlfCacheKey& key, RawSlf raw,
     std::random_device entropy;
     const fs::path dir = spill_parent_ / fmt::format(".slf-cook-spill-{:08x}{:08x}", entropy(), entropy());
     std::error_code ec;
+    created_parent_ = !fs::exists(spill_parent_, ec);
     fs::create_directories(dir, ec);
     if (ec) throw std::runtime_error(fmt::format("{}: cannot create the spill folder: {}", dir.string(), ec.message()));
     spill_dir_ = dir;

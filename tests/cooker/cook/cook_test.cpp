@@ -583,11 +583,18 @@ TEST_F(CookTest, ObjectsBeyondTheMemoryBudgetStreamFromDiskWithTheSameOutput) {
   EXPECT_EQ(spills, 0u);
   for (const char* f : {"scene.ceob.slf", "scene.cpca.slf"}) EXPECT_EQ(bytes_of(dir_ / "a" / f), bytes_of(dir_ / "c" / f)) << f;
 
-  // A cancel removes the spill folder too.
+  // A cancel removes the spill folder too, and the output folder the spill made.
   CookSettings d = b;
   d.output_dir = dir_ / "d";
-  EXPECT_THROW(cook_scene(d, [](const ProgressInfo& p) { return p.stage != "encode"; }), Cancelled);
-  EXPECT_TRUE(spill_folders(d.output_dir).empty());
+  bool spilled = false;
+  EXPECT_THROW(cook_scene(d,
+                          [&](const ProgressInfo& p) {
+                            spilled = spilled || !spill_folders(d.output_dir).empty();
+                            return p.stage != "encode";
+                          }),
+               Cancelled);
+  EXPECT_TRUE(spilled);
+  EXPECT_FALSE(fs::exists(d.output_dir));
 
   // A cache entry deleted while the cook runs (after its bake stage) is an I/O error naming the
   // entry and the object, and leaves the outputs as they were.
