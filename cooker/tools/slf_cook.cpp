@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Random seed (same seed, same output)");
   app.add_option("--threads", threads, "Worker threads (0: all cores)");
   app.add_option("--memory-budget", memory_budget_mb,
-                 "MiB of baked data kept in memory; objects beyond it stream from disk (default 1024; 0: all)");
+                 "MiB of baked data kept in memory; objects beyond it stream from disk (default 1024; 0: stream every object)");
   app.add_option("--cache", cache, "Cache folder: unchanged bakes and encodings are loaded, not redone");
   app.add_option("--report", report_path, "Write the report as JSON");
   app.add_option("--depfile", depfile, "Write a Make depfile listing every file the cook read");

@@ -187,7 +187,10 @@ class Cook {
 public:
   Cook(const CookSettings& settings, const Progress& progress)
       : s_(settings), progress_(progress), scene_file_(settings.scene.string()), cached_(!settings.cache_dir.empty()),
-        store_(settings.cache_dir, settings.output_dir, settings.memory_budget_mb << 20) {}
+        store_(settings.cache_dir, settings.output_dir, settings.memory_budget_mb << 20),
+        memo_(std::make_shared<CeobMemoUse>(cached_ ? settings.cache_dir : std::filesystem::path())) {
+    static_assert(sizeof(std::size_t) >= 8, "the memory budget in bytes needs a 64-bit size_t (kMaxMemoryBudgetMb << 20)");
+  }
 
   CookReport run() {
     const auto start = Clock::now();
@@ -349,6 +352,15 @@ private:
     report_.bake_seconds = seconds_since(t0);
   }
 
+  // CEOB's annealing memo keeps its entries in the cache folder too, for later cooks and editor
+  // sessions, and counts for the report (ceob.h, CeobMemoUse): one per cook, so that cooks
+  // running side by side in one process (the editor's encode and its Cook button) keep apart.
+  ObjectEncodeParams with_memo(ObjectEncodeParams p) const {
+    if (p.method == Method::ceob)
+      for (PlaneParams& plane : p.planes) plane.codec.ceob_memo = memo_;
+    return p;
+  }
+
   // Hands object o's RawSlf to the store (in memory within the budget, else on disk).
   void keep(std::size_t o, RawSlf raw, bool in_cache) {
     ObjectWork& w = work_[o];
@@ -386,7 +398,7 @@ private:
       for (std::size_t m = 0; m < s_.methods.size(); ++m) {
         // An object's own method replaces each listed one; it is encoded once (encode()).
         const Method method = w.settings.method.value_or(s_.methods[m]);
-        Job j{o, m, encode_params(s_, w.settings, method, w.n), {}, std::nullopt, w.settings.target};
+        Job j{o, m, with_memo(encode_params(s_, w.settings, method, w.n)), {}, std::nullopt, w.settings.target};
         if (m == 0 && j.params.clusters != w.settings.clusters)
           report_.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
                                                  w.samples.name, w.n, w.settings.clusters, j.params.clusters));
@@ -502,7 +514,7 @@ private:
     std::vector<ObjectEncodeParams> tried;
     bool every_hit = true;
     const auto trial = [&](const ObjectSettings& o) {
-      const ObjectEncodeParams params = encode_params(s_, o, method, w.n);
+      const ObjectEncodeParams params = with_memo(encode_params(s_, o, method, w.n));
       step("encode", fmt::format("{}, {} trial {}", item, target_key(target.kind), results.size() + 1), i, jobs_.size());
       RawSlfCacheKey key{};
       std::optional<SlfObject> object;
@@ -563,15 +575,7 @@ private:
   // measured per LOD level, and added to its method's asset.
   void encode() {
     const auto t0 = Clock::now();
-    // CEOB's annealed pairs are kept in the cache too, for later cooks and editor sessions (ceob.h).
-    struct AnnealDirectory {
-      std::filesystem::path previous;
-      explicit AnnealDirectory(std::filesystem::path dir) : previous(set_ceob_anneal_directory(std::move(dir))) {}
-      ~AnnealDirectory() { set_ceob_anneal_directory(std::move(previous)); }
-      AnnealDirectory(const AnnealDirectory&) = delete;
-      AnnealDirectory& operator=(const AnnealDirectory&) = delete;
-    } anneal_directory(cached_ ? s_.cache_dir : std::filesystem::path());
-    const CeobMemoStats memo_before = ceob_memo_stats();
+
     assets_.assign(s_.methods.size(), SlfAsset{});
     asset_object_.assign(s_.methods.size(), std::vector<std::uint32_t>(work_.size(), 0));
     step("encode", "", 0, jobs_.size());
@@ -631,14 +635,13 @@ private:
       step("encode", item, i + 1, jobs_.size());
     }
     for (ObjectWork& w : work_) w.raw.reset();
-    const CeobMemoStats memo = ceob_memo_stats();
-    report_.ceob_anneals = memo.anneals - memo_before.anneals;
-    report_.ceob_anneal_hits = (memo.memory_hits - memo_before.memory_hits) + (memo.disk_hits - memo_before.disk_hits);
-    report_.ceob_anneal_disk_hits = memo.disk_hits - memo_before.disk_hits;
-    if (const std::size_t failed = memo.disk_write_failures - memo_before.disk_write_failures; failed > 0)
+    report_.ceob_anneals = memo_->anneals;
+    report_.ceob_anneal_hits = memo_->memory_hits + memo_->disk_hits;
+    report_.ceob_anneal_disk_hits = memo_->disk_hits;
+    if (const std::size_t failed = memo_->disk_write_failures; failed > 0)
       report_.warnings.push_back(fmt::format("{} CEOB annealing entries could not be written to the cache ({}); a later cook "
                                              "anneals those clusters again",
-                                             failed, memo.first_write_failure));
+                                             failed, memo_->first_write_failure()));
     report_.encode_seconds = seconds_since(t0);
   }
 
@@ -726,6 +729,7 @@ private:
   Scene scene_;
   std::vector<ObjectWork> work_; // per Scene mesh
   detail::RawSlfStore store_;    // every baked object's RawSlf
+  std::shared_ptr<CeobMemoUse> memo_; // CEOB's annealing memo: its cache folder and counts
   std::vector<Job> jobs_;
   std::vector<bool> needs_clusters_; // per object
   std::vector<SlfAsset> assets_;     // per method

@@ -16,12 +16,12 @@ RawSlfStore::RawSlfStore(fs::path cache_dir, fs::path spill_parent, std::size_t 
     : cache_dir_(std::move(cache_dir)), spill_parent_(std::move(spill_parent)), budget_(budget) {}
 
 RawSlfStore::~RawSlfStore() {
-  if (spill_dir_.empty()) return;
   std::error_code ec; // a destructor: a folder that cannot be removed stays, named nowhere else
-  fs::remove_all(spill_dir_, ec);
-  // An output folder made only to hold the spill folder goes too (a cook that failed before
-  // writing leaves no trace); one with anything else in it stays.
-  if (created_parent_ && fs::is_empty(spill_parent_, ec)) fs::remove(spill_parent_, ec);
+  if (!spill_dir_.empty()) fs::remove_all(spill_dir_, ec);
+  // The folders made only to hold the spill folder go too, deepest first (a cook that failed
+  // before writing leaves no trace); one with anything else in it stays, and so do its parents.
+  for (const fs::path& made : created_)
+    if (!fs::is_empty(made, ec) || !fs::remove(made, ec)) break;
 }
 
 std::size_t RawSlfStore::bytes_of(const RawSlf& raw) {
@@ -48,7 +48,10 @@ void RawSlfStore::put(std::size_t object, const RawSlfCacheKey& key, RawSlf raw,
     std::random_device entropy;
     const fs::path dir = spill_parent_ / fmt::format(".slf-cook-spill-{:08x}{:08x}", entropy(), entropy());
     std::error_code ec;
-    created_parent_ = !fs::exists(spill_parent_, ec);
+    for (fs::path p = fs::absolute(spill_parent_, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      created_.push_back(p); // deepest first
+      if (p == p.parent_path()) break;
+    }
     fs::create_directories(dir, ec);
     if (ec) throw std::runtime_error(fmt::format("{}: cannot create the spill folder: {}", dir.string(), ec.message()));
     spill_dir_ = dir;

@@ -59,7 +59,7 @@ private:
     std::filesystem::path file;
   };
   std::filesystem::path cache_dir_, spill_parent_, spill_dir_;
-  bool created_parent_ = false; // spill_parent_ did not exist before the spill folder
+  std::vector<std::filesystem::path> created_; // folders above the spill folder that it created, deepest first
   std::size_t budget_ = 0, resident_bytes_ = 0;
   mutable std::size_t reads_ = 0;
   std::vector<Entry> entries_; // by object

@@ -21,7 +21,7 @@ bool cluster_has_mean(const EncodedPlane& p, std::size_t c) {
   if (p.method != Method::ceob || c >= p.clusters()) return false;
   const std::size_t m = CeobLayout{p.m1, p.m2}.mean_floats();
   const std::uint64_t begin = p.dictionary_offset[c];
-  if (begin + m > p.dictionary.size()) return false; // not a valid plane: validate() says why
+  if (begin > p.dictionary.size() || m > p.dictionary.size() - begin) return false; // not a valid plane: validate() says why
   const float* mean = p.dictionary.data() + begin;
   return std::any_of(mean, mean + m, [](float v) { return v != 0.0f; });
 }

@@ -596,6 +596,24 @@ TEST_F(CookTest, ObjectsBeyondTheMemoryBudgetStreamFromDiskWithTheSameOutput) {
   EXPECT_TRUE(spilled);
   EXPECT_FALSE(fs::exists(d.output_dir));
 
+  // A failure removes the spill folder and every output folder the spill made: a spill file
+  // deleted while the cook runs is an I/O error naming it.
+  CookSettings f = b;
+  f.output_dir = dir_ / "f" / "nested";
+  try {
+    cook_scene(f, [&](const ProgressInfo& p) {
+      if (p.stage == "cluster")
+        for (const fs::path& spill : spill_folders(f.output_dir))
+          for (const auto& entry : fs::directory_iterator(spill)) fs::remove(entry.path());
+      return true;
+    });
+    ADD_FAILURE() << "a deleted spill file went unnoticed";
+  } catch (const CookError& error) {
+    EXPECT_EQ(error.kind(), CookErrorKind::io);
+    EXPECT_NE(error.file().find(".slf-cook-spill-"), std::string::npos) << error.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "f")) << "the folders the spill made stayed";
+
   // A cache entry deleted while the cook runs (after its bake stage) is an I/O error naming the
   // entry and the object, and leaves the outputs as they were.
   CookSettings e = c;
@@ -634,7 +652,6 @@ TEST_F(CookTest, CeobAnnealingPersistsInTheCacheForLaterCooks) {
   const CookReport ra = cook_scene(a);
   EXPECT_GT(ra.ceob_anneals, 0u);
   EXPECT_EQ(ra.ceob_anneal_disk_hits, 0u);
-  EXPECT_TRUE(set_ceob_anneal_directory({}).empty()) << "the cook left its cache folder set";
 
   clear_ceob_memo();
   CookSettings b = a;

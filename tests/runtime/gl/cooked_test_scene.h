@@ -57,7 +57,7 @@ struct CookQuality {
   bool fine = false;
   bool with_box = true;
   double floor_roughness = 0.3;
-  std::optional<Method> box_method; // the box's own method (a mixed asset), else the cook's
+  std::optional<Method> box_method{}; // the box's own method (a mixed asset), else the cook's
 };
 
 class SceneRenderTest : public cook::testing::TempDirTest {

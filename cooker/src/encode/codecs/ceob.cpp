@@ -867,8 +867,8 @@ TrainedDictionary finish_training(const AnnealedPairs& pairs, const HrdfSet& clu
 // the preview and cluster-means switches, the storage precision the means' choice measures at,
 // the seed) and kAnnealVersion, hashed with XXH3-128; a hit returns exactly what annealing
 // would, so results do not depend on what was cached. Least recently used entries go first past
-// kMemoBytes. With a directory set (set_ceob_anneal_directory), entries are also kept on disk
-// (ceob_anneal_file.h), for later processes.
+// kMemoBytes. Where the params name a folder (CodecParams::ceob_memo), entries are also kept on
+// disk (ceob_anneal_file.h), for later processes.
 class AnnealMemo {
 public:
   static constexpr std::size_t kMemoBytes = std::size_t{256} << 20;
@@ -937,33 +937,10 @@ public:
     bytes_ = 0;
   }
 
-  void set_directory(std::filesystem::path dir) {
-    const std::lock_guard lock(mutex_);
-    directory_ = std::move(dir);
-  }
-  std::filesystem::path directory() {
-    const std::lock_guard lock(mutex_);
-    return directory_;
-  }
-
-  // Counted for the tests and the cook's report (ceob.h, CeobMemoStats).
-  std::atomic<std::size_t> memory_hits{0}, disk_hits{0}, anneals{0}, disk_writes{0}, disk_write_failures{0};
-  std::string first_write_failure() {
-    const std::lock_guard lock(mutex_);
-    return first_write_failure_;
-  }
-  void note_write_failure(const std::string& what) {
-    ++disk_write_failures;
-    const std::lock_guard lock(mutex_);
-    if (first_write_failure_.empty()) first_write_failure_ = what;
-  }
-
 private:
   std::mutex mutex_;
   std::list<std::pair<Key, std::shared_ptr<const AnnealedPairs>>> entries_; // most recent first
   std::size_t bytes_ = 0;
-  std::filesystem::path directory_;
-  std::string first_write_failure_;
 };
 
 } // namespace
@@ -980,29 +957,33 @@ TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::
   }
   AnnealMemo& cache = AnnealMemo::instance();
   const AnnealMemo::Key key = AnnealMemo::key_of(cluster, p, seed);
+  CeobMemoUse* use = p.ceob_memo.get();
+  const auto count = [&](std::atomic<std::size_t> CeobMemoUse::*counter) {
+    if (use) ++(use->*counter);
+  };
+  const std::filesystem::path dir = use ? use->directory : std::filesystem::path();
   std::shared_ptr<const AnnealedPairs> pairs = cache.find(key);
-  const std::filesystem::path dir = pairs ? std::filesystem::path() : cache.directory();
   if (pairs) {
-    ++cache.memory_hits;
+    count(&CeobMemoUse::memory_hits);
   } else if (!dir.empty()) {
     if (std::optional<AnnealedPairs> loaded = detail::load_annealed(dir, key.hash, CeobLayout{cluster.m1, cluster.m2}.floats(p.k))) {
       pairs = std::make_shared<const AnnealedPairs>(std::move(*loaded));
-      ++cache.disk_hits;
+      count(&CeobMemoUse::disk_hits);
       cache.store(key, pairs);
     }
   }
   if (!pairs) {
     pairs = std::make_shared<const AnnealedPairs>(anneal(cluster, p, seed, false));
-    ++cache.anneals;
+    count(&CeobMemoUse::anneals);
     cache.store(key, pairs);
     if (!dir.empty()) {
       // A cache that cannot be written costs the next process time, not this encoding: counted
       // and reported (the cook warns), not thrown through the encoder.
       try {
         detail::store_annealed(dir, key.hash, *pairs);
-        ++cache.disk_writes;
+        count(&CeobMemoUse::disk_writes);
       } catch (const std::exception& e) {
-        cache.note_write_failure(e.what());
+        use->note_write_failure(e.what());
       }
     }
   }
@@ -1010,17 +991,15 @@ TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& p, std::
   return finish_training(*pairs, cluster, p, out);
 }
 
-std::filesystem::path set_ceob_anneal_directory(std::filesystem::path dir) {
-  AnnealMemo& memo = AnnealMemo::instance();
-  std::filesystem::path previous = memo.directory();
-  memo.set_directory(std::move(dir));
-  return previous;
+void CeobMemoUse::note_write_failure(const std::string& what) {
+  ++disk_write_failures;
+  const std::lock_guard lock(mutex_);
+  if (first_write_failure_.empty()) first_write_failure_ = what;
 }
 
-CeobMemoStats ceob_memo_stats() {
-  AnnealMemo& memo = AnnealMemo::instance();
-  return {memo.memory_hits.load(), memo.disk_hits.load(), memo.anneals.load(), memo.disk_writes.load(),
-          memo.disk_write_failures.load(), memo.first_write_failure()};
+std::string CeobMemoUse::first_write_failure() const {
+  const std::lock_guard lock(mutex_);
+  return first_write_failure_;
 }
 
 void clear_ceob_memo() { AnnealMemo::instance().clear(); }

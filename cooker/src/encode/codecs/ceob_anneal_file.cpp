@@ -18,7 +18,8 @@ namespace {
 
 constexpr char kMagic[8] = {'S', 'L', 'F', 'A', 'N', 'N', 'L', '1'};
 constexpr std::uint32_t kBlack = 1, kMeanKept = 2, kConverged = 4;
-constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{1} << 32; // far above any dictionary the codec accepts
+// Magic, flags, levels, sweeps, binariness, training size; then per dictionary its count; the checksum.
+constexpr std::size_t kFixedBytes = 8 + 4 + 4 + 4 + 8 + 8 + 8 + 8 + 8;
 
 template <class T>
 void put(std::string& out, T v) {
@@ -40,7 +41,7 @@ bool get_floats(const std::string& in, std::size_t& at, std::vector<float>& out,
   std::uint64_t count = 0;
   if (!get(in, at, count) || (count != 0 && count != floats) || (in.size() - at) / sizeof(float) < count) return false;
   out.resize(static_cast<std::size_t>(count));
-  std::memcpy(out.data(), in.data() + at, out.size() * sizeof(float));
+  if (count > 0) std::memcpy(out.data(), in.data() + at, out.size() * sizeof(float)); // an empty vector's data() may be null
   at += out.size() * sizeof(float);
   return true;
 }
@@ -55,7 +56,10 @@ std::optional<AnnealedPairs> load_annealed(const std::filesystem::path& dir, XXH
   const std::filesystem::path path = anneal_file_path(dir, key);
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec || size < sizeof kMagic + 8 || size > kMaxFileBytes) return std::nullopt;
+  // Only the two sizes an entry of `floats` values can have (trained pairs or none) are read:
+  // a damaged or foreign file costs no allocation.
+  const std::uintmax_t one = kFixedBytes + floats * sizeof(float), two = one + floats * sizeof(float);
+  if (ec || (size != one && size != two)) return std::nullopt;
   std::ifstream in(path, std::ios::binary);
   std::string bytes(static_cast<std::size_t>(size), '\0');
   if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) return std::nullopt;

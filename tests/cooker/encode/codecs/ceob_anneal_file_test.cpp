@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-// CEOB's annealed pairs on disk (ceob_anneal_file.h, set_ceob_anneal_directory): an entry read
+// CEOB's annealed pairs on disk (ceob_anneal_file.h, CeobMemoUse): an entry read
 // back by a later "process" (the memory memo cleared) gives exactly what annealing afresh gives,
 // trace included; a damaged or truncated entry is a miss that anneals again and rewrites it; a
 // folder that cannot be written is counted, never an encoding error.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <iterator>
 #include <vector>
 
@@ -28,11 +29,10 @@ protected:
     dir_ = fs::temp_directory_path() / ("slf_anneal_" + std::to_string(::getpid()) + "_" +
                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
-    previous_ = set_ceob_anneal_directory(dir_);
+    use_ = std::make_shared<CeobMemoUse>(dir_);
     clear_ceob_memo();
   }
   void TearDown() override {
-    set_ceob_anneal_directory(previous_);
     clear_ceob_memo();
     std::error_code ec;
     fs::remove_all(dir_, ec);
@@ -44,7 +44,15 @@ protected:
         if (e.path().extension() == ".anneal") out.push_back(e.path());
     return out;
   }
-  fs::path dir_, previous_;
+  // The counts of the encodings sharing use_ (CodecParams::ceob_memo).
+  struct Counts {
+    std::size_t memory_hits, disk_hits, anneals, disk_writes, disk_write_failures;
+  };
+  Counts counts() const {
+    return {use_->memory_hits, use_->disk_hits, use_->anneals, use_->disk_writes, use_->disk_write_failures};
+  }
+  fs::path dir_;
+  std::shared_ptr<CeobMemoUse> use_;
 };
 
 void expect_same(const TrainedDictionary& a, const CeobTrace& ta, const TrainedDictionary& b, const CeobTrace& tb,
@@ -67,18 +75,19 @@ TEST_F(CeobAnnealFile, AnEntryReadBackGivesWhatAnnealingAfreshGives) {
   HrdfPlane black(12, 16, 8); // all zero: nothing to train
   CodecParams params{.k = 4, .t = 8, .epsilon = 0.0, .peak = 4.0};
   params.storage_fp16 = true; // as encode_plane sets it: the means' choice measures at storage precision
+  params.ceob_memo = use_;
   bool some_mean = false;
   for (const HrdfPlane* p : {&lobes, static_cast<const HrdfPlane*>(&offset), static_cast<const HrdfPlane*>(&black)}) {
     CeobTrace fresh_trace, first_trace, read_trace, eps_trace, eps_fresh_trace;
     const TrainedDictionary fresh = train_ceob(as_set(*p), params, 9, &fresh_trace, false, /*memo=*/false);
-    const CeobMemoStats s0 = ceob_memo_stats();
+    const Counts s0 = counts();
     const TrainedDictionary first = train_ceob(as_set(*p), params, 9, &first_trace); // anneals, writes the entry
-    const CeobMemoStats s1 = ceob_memo_stats();
+    const Counts s1 = counts();
     EXPECT_EQ(s1.anneals - s0.anneals, 1u);
     EXPECT_EQ(s1.disk_writes - s0.disk_writes, 1u);
     clear_ceob_memo(); // a later process: only the disk has it
     const TrainedDictionary read = train_ceob(as_set(*p), params, 9, &read_trace);
-    const CeobMemoStats s2 = ceob_memo_stats();
+    const Counts s2 = counts();
     EXPECT_EQ(s2.anneals - s1.anneals, 0u);
     EXPECT_EQ(s2.disk_hits - s1.disk_hits, 1u);
     expect_same(first, first_trace, fresh, fresh_trace, "annealed");
@@ -88,7 +97,7 @@ TEST_F(CeobAnnealFile, AnEntryReadBackGivesWhatAnnealingAfreshGives) {
     CodecParams eps = params;
     eps.epsilon = 0.01;
     const TrainedDictionary from_disk = train_ceob(as_set(*p), eps, 9, &eps_trace);
-    EXPECT_EQ(ceob_memo_stats().anneals - s2.anneals, 0u);
+    EXPECT_EQ(counts().anneals - s2.anneals, 0u);
     expect_same(from_disk, eps_trace, train_ceob(as_set(*p), eps, 9, &eps_fresh_trace, false, false), eps_fresh_trace,
                 "another epsilon");
     some_mean = some_mean || fresh_trace.mean_kept;
@@ -99,7 +108,8 @@ TEST_F(CeobAnnealFile, AnEntryReadBackGivesWhatAnnealingAfreshGives) {
 
 TEST_F(CeobAnnealFile, ADamagedOrTruncatedEntryIsAMissThatAnnealsAgain) {
   const HrdfPlane p = lobe_plane(30, 16, 8, 5);
-  const CodecParams params{.k = 3, .t = 6, .epsilon = 0.0, .peak = 4.0};
+  CodecParams params{.k = 3, .t = 6, .epsilon = 0.0, .peak = 4.0};
+  params.ceob_memo = use_;
   const TrainedDictionary fresh = train_ceob(as_set(p), params, 2, nullptr, false, false);
   train_ceob(as_set(p), params, 2);
   ASSERT_EQ(entries().size(), 1u);
@@ -116,32 +126,37 @@ TEST_F(CeobAnnealFile, ADamagedOrTruncatedEntryIsAMissThatAnnealsAgain) {
   for (const auto* damaged : {&flipped, &truncated}) {
     rewrite(*damaged);
     clear_ceob_memo();
-    const CeobMemoStats before = ceob_memo_stats();
+    const Counts before = counts();
     EXPECT_EQ(train_ceob(as_set(p), params, 2).values, fresh.values);
-    EXPECT_EQ(ceob_memo_stats().anneals - before.anneals, 1u); // a miss: annealed again
-    EXPECT_EQ(ceob_memo_stats().disk_hits - before.disk_hits, 0u);
+    EXPECT_EQ(counts().anneals - before.anneals, 1u); // a miss: annealed again
+    EXPECT_EQ(counts().disk_hits - before.disk_hits, 0u);
   }
   // ... and rewritten whole: the next process reads it.
   clear_ceob_memo();
-  const CeobMemoStats before = ceob_memo_stats();
+  const Counts before = counts();
   EXPECT_EQ(train_ceob(as_set(p), params, 2).values, fresh.values);
-  EXPECT_EQ(ceob_memo_stats().disk_hits - before.disk_hits, 1u);
+  EXPECT_EQ(counts().disk_hits - before.disk_hits, 1u);
 }
 
 TEST_F(CeobAnnealFile, AFolderThatCannotBeWrittenIsCountedNotThrown) {
   fs::create_directories(dir_);
   std::ofstream(dir_ / "file") << "not a folder";
-  set_ceob_anneal_directory(dir_ / "file" / "cache"); // under a regular file: cannot be created
   const HrdfPlane p = lobe_plane(20, 16, 8, 8);
-  const CodecParams params{.k = 2, .t = 4, .epsilon = 0.0, .peak = 4.0};
-  const CeobMemoStats before = ceob_memo_stats();
+  CodecParams params{.k = 2, .t = 4, .epsilon = 0.0, .peak = 4.0};
+  use_ = std::make_shared<CeobMemoUse>(dir_ / "file" / "cache"); // under a regular file: cannot be created
+  params.ceob_memo = use_;
+  const Counts before = counts();
   const TrainedDictionary trained = train_ceob(as_set(p), params, 1);
   EXPECT_EQ(trained.values, train_ceob(as_set(p), params, 1, nullptr, false, false).values);
-  const CeobMemoStats after = ceob_memo_stats();
+  const Counts after = counts();
   EXPECT_EQ(after.disk_write_failures - before.disk_write_failures, 1u);
-  EXPECT_NE(after.first_write_failure.find("file"), std::string::npos) << after.first_write_failure;
-  // set_ceob_anneal_directory returns what it replaces.
-  EXPECT_EQ(set_ceob_anneal_directory(dir_), dir_ / "file" / "cache");
+  EXPECT_NE(use_->first_write_failure().find((dir_ / "file" / "cache").string()), std::string::npos) << use_->first_write_failure();
+  // Another encoding's counts are its own (cooks side by side in one process keep apart).
+  CodecParams other = params;
+  other.ceob_memo = std::make_shared<CeobMemoUse>();
+  train_ceob(as_set(p), other, 1);
+  EXPECT_EQ(other.ceob_memo->memory_hits, 1u);
+  EXPECT_EQ(counts().memory_hits, after.memory_hits);
 }
 
 } // namespace

@@ -167,7 +167,7 @@ struct CookReport {
   // times one was read back (CookSettings::memory_budget_mb).
   std::size_t raw_on_disk = 0, raw_reads = 0;
   // CEOB clusters annealed, and those whose annealing came from memory or the cache instead
-  // (of which from the cache folder: ceob.h, set_ceob_anneal_directory).
+  // (of which from the cache folder: ceob.h, CeobMemoUse).
   std::size_t ceob_anneals = 0, ceob_anneal_hits = 0, ceob_anneal_disk_hits = 0;
   double import_seconds = 0.0, place_seconds = 0.0, bake_seconds = 0.0, cluster_seconds = 0.0,
          encode_seconds = 0.0, write_seconds = 0.0, total_seconds = 0.0;

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -21,6 +22,8 @@
 #include "slf/core/encoded_plane.h"
 
 namespace slf::cook {
+
+struct CeobMemoUse; // ceob.h
 
 // Parameters of one plane's encoding, with the paper's names (docs/codecs.md).
 //
@@ -53,6 +56,10 @@ struct CodecParams {
   // Whether coefficients will be stored at fp16 (encode_plane sets it from
   // EncodeOptions::round_to_fp16): CEOB then checks epsilon with the rounded values.
   bool storage_fp16 = false;
+  // CEOB: where its annealing memo also keeps entries on disk, and what it counts (ceob.h,
+  // CeobMemoUse; a cook shares one among its encodings). Null: memory only, uncounted. Not an
+  // encoding parameter: it changes how fast, never what (no cache key reads it).
+  std::shared_ptr<CeobMemoUse> ceob_memo{};
 };
 
 // The user's settings for one plane as a cook or a sweep states them (the paper's t, k and

@@ -29,8 +29,10 @@
 // means"; docs/codecs.md). The mean is stored with the pairs and decoded as H = mu + U S V^T.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -63,25 +65,28 @@ struct CeobTrace {
 // trace->free_energy (slower). Deterministic in seed. The annealed pairs of recent clusters are
 // kept in memory and reused where only epsilon differs (ceob.cpp, AnnealMemo); `memo` = false
 // anneals afresh and keeps nothing (benchmarks; the tests that compare the two). A hit returns
-// exactly what annealing afresh would; so does an entry on disk (set_ceob_anneal_directory). With params.anneal = false nothing is annealed: the
+// exactly what annealing afresh would; so does an entry on disk (CeobMemoUse). With params.anneal = false nothing is annealed: the
 // dictionary is the singular-basis start that training begins from (a preview, in a small
 // fraction of the time; trace->kept_start is set and levels = sweeps = 0).
 TrainedDictionary train_ceob(const HrdfSet& cluster, const CodecParams& params, std::uint64_t seed,
                              CeobTrace* trace = nullptr, bool record = false, bool memo = true);
 
-// Where the annealed pairs also persist, for later processes (ceob_anneal_file.h): DIR/<key>.anneal,
-// written atomically, validated on read (a bad entry is a miss). Empty (the default): memory
-// only. One folder per process at a time; cook_scene sets its cache folder for the length of its
-// encoding stage and restores the previous one. Returns the previous folder. Any thread.
-std::filesystem::path set_ceob_anneal_directory(std::filesystem::path dir);
+// Where the annealed pairs also persist, for later processes, and how train_ceob found them, for
+// the encodings that share it (CodecParams::ceob_memo: cook_scene makes one per cook, with its
+// cache folder). Entries on disk are DIR/<key>.anneal (ceob_anneal_file.h), written atomically and
+// validated on read (a bad entry is a miss). Any thread.
+struct CeobMemoUse {
+  explicit CeobMemoUse(std::filesystem::path dir = {}) : directory(std::move(dir)) {}
+  const std::filesystem::path directory; // empty: memory only
+  std::atomic<std::size_t> memory_hits{0}, disk_hits{0}, anneals{0}, disk_writes{0}, disk_write_failures{0};
+  void note_write_failure(const std::string& what);
+  std::string first_write_failure() const; // what the first failed write said
 
-// How train_ceob found its annealed pairs since the process started (any thread).
-struct CeobMemoStats {
-  std::size_t memory_hits = 0, disk_hits = 0, anneals = 0;
-  std::size_t disk_writes = 0, disk_write_failures = 0;
-  std::string first_write_failure; // what the first failed write said
+private:
+  mutable std::mutex mutex_;
+  std::string first_write_failure_;
 };
-CeobMemoStats ceob_memo_stats();
+
 // Forgets the annealed pairs kept in memory (tests: a later train_ceob reads the disk or anneals).
 void clear_ceob_memo();
 
