@@ -575,7 +575,6 @@ private:
   // measured per LOD level, and added to its method's asset.
   void encode() {
     const auto t0 = Clock::now();
-
     assets_.assign(s_.methods.size(), SlfAsset{});
     asset_object_.assign(s_.methods.size(), std::vector<std::uint32_t>(work_.size(), 0));
     step("encode", "", 0, jobs_.size());

@@ -7,15 +7,15 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
-#include <optional>
-#include <string>
 #include <functional>
 #include <limits>
 #include <list>
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 #include <utility>
 

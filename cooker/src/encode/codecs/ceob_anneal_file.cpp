@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "ceob_anneal_file.h"
 
+#include <algorithm>
+#include <array>
+#include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <fstream>
 #include <span>
 #include <stdexcept>
@@ -12,37 +14,43 @@
 #include <fmt/format.h>
 
 #include "slf/cook/write/staged_file.h"
+#include "slf/format/slf_format.h"
 
 namespace slf::cook::detail {
 namespace {
 
-constexpr char kMagic[8] = {'S', 'L', 'F', 'A', 'N', 'N', 'L', '1'};
+using format::get; // little-endian field access, as the .slf format's (slf_format.h)
+using format::put;
+
+constexpr std::array<std::byte, 8> kMagic{std::byte{'S'}, std::byte{'L'}, std::byte{'F'}, std::byte{'A'},
+                                          std::byte{'N'}, std::byte{'N'}, std::byte{'L'}, std::byte{'1'}};
 constexpr std::uint32_t kBlack = 1, kMeanKept = 2, kConverged = 4;
-// Magic, flags, levels, sweeps, binariness, training size; then per dictionary its count; the checksum.
-constexpr std::size_t kFixedBytes = 8 + 4 + 4 + 4 + 8 + 8 + 8 + 8 + 8;
+// Field offsets (the header comment's order), then the start pairs' count at kStartCount.
+constexpr std::size_t kFlags = 8, kLevels = 12, kSweeps = 16, kBinariness = 20, kTraining = 28, kStartCount = 36;
+// Everything but the floats: the fields, two counts and the checksum.
+constexpr std::size_t kFixedBytes = kStartCount + 8 + 8 + 8;
 
-template <class T>
-void put(std::string& out, T v) {
-  char raw[sizeof(T)];
-  std::memcpy(raw, &v, sizeof(T)); // little-endian, as every target of the project
-  out.append(raw, sizeof(T));
+// Writes `values` with its count at `at`; returns the offset after them.
+std::size_t put_floats(std::span<std::byte> out, std::size_t at, const std::vector<float>& values) {
+  put(out, at, std::uint64_t{values.size()});
+  at += 8;
+  for (float v : values) {
+    put(out, at, v);
+    at += sizeof v;
+  }
+  return at;
 }
 
-// Reads a T at `at` when it fits, advancing `at`.
-template <class T>
-bool get(const std::string& in, std::size_t& at, T& v) {
-  if (in.size() - at < sizeof(T)) return false;
-  std::memcpy(&v, in.data() + at, sizeof(T));
-  at += sizeof(T);
-  return true;
-}
-
-bool get_floats(const std::string& in, std::size_t& at, std::vector<float>& out, std::size_t floats) {
-  std::uint64_t count = 0;
-  if (!get(in, at, count) || (count != 0 && count != floats) || (in.size() - at) / sizeof(float) < count) return false;
+// Reads a count that must be `floats` (or 0 where `may_be_empty`) and that many values.
+bool get_floats(std::span<const std::byte> in, std::size_t& at, std::vector<float>& out, std::size_t floats, bool may_be_empty) {
+  const auto count = get<std::uint64_t>(in, at);
+  at += 8;
+  if (count != floats && !(may_be_empty && count == 0)) return false;
   out.resize(static_cast<std::size_t>(count));
-  if (count > 0) std::memcpy(out.data(), in.data() + at, out.size() * sizeof(float)); // an empty vector's data() may be null
-  at += out.size() * sizeof(float);
+  for (float& v : out) {
+    v = get<float>(in, at);
+    at += sizeof v;
+  }
   return true;
 }
 
@@ -57,35 +65,28 @@ std::optional<AnnealedPairs> load_annealed(const std::filesystem::path& dir, XXH
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   // Only the two sizes an entry of `floats` values can have (trained pairs or none) are read:
-  // a damaged or foreign file costs no allocation.
+  // a damaged or foreign file costs no allocation, and every offset below is in range.
   const std::uintmax_t one = kFixedBytes + floats * sizeof(float), two = one + floats * sizeof(float);
   if (ec || (size != one && size != two)) return std::nullopt;
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) return std::nullopt;
-  if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return std::nullopt;
-  std::uint64_t sum = 0;
-  std::memcpy(&sum, bytes.data() + bytes.size() - 8, 8);
-  if (XXH3_64bits(bytes.data(), bytes.size() - 8) != sum) return std::nullopt;
-  bytes.resize(bytes.size() - 8);
-  std::size_t at = sizeof kMagic;
-  std::uint32_t flags = 0;
-  std::int32_t levels = 0, sweeps = 0;
-  double binariness = 0.0;
-  std::uint64_t training = 0;
-  AnnealedPairs out;
-  if (!get(bytes, at, flags) || !get(bytes, at, levels) || !get(bytes, at, sweeps) || !get(bytes, at, binariness) ||
-      !get(bytes, at, training) || !get_floats(bytes, at, out.start, floats) || !get_floats(bytes, at, out.trained, floats) ||
-      at != bytes.size() || out.start.size() != floats)
+  std::vector<std::byte> bytes(static_cast<std::size_t>(size));
+  std::ifstream file(path, std::ios::binary);
+  if (!file.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) return std::nullopt;
+  const std::span<const std::byte> in(bytes);
+  const std::size_t body = in.size() - 8;
+  if (!std::equal(kMagic.begin(), kMagic.end(), in.begin()) || get<std::uint64_t>(in, body) != XXH3_64bits(in.data(), body))
     return std::nullopt;
+  AnnealedPairs out;
+  std::size_t at = kStartCount;
+  if (!get_floats(in, at, out.start, floats, false) || !get_floats(in, at, out.trained, floats, true) || at != body)
+    return std::nullopt;
+  const auto flags = get<std::uint32_t>(in, kFlags);
   out.black = (flags & kBlack) != 0;
-  out.mean_kept = (flags & kMeanKept) != 0;
-  out.trace.mean_kept = out.mean_kept;
+  out.mean_kept = out.trace.mean_kept = (flags & kMeanKept) != 0;
   out.trace.converged = (flags & kConverged) != 0;
-  out.trace.levels = levels;
-  out.trace.sweeps = sweeps;
-  out.trace.binariness = binariness;
-  out.trace.training_size = static_cast<std::size_t>(training);
+  out.trace.levels = get<std::int32_t>(in, kLevels);
+  out.trace.sweeps = get<std::int32_t>(in, kSweeps);
+  out.trace.binariness = get<double>(in, kBinariness);
+  out.trace.training_size = static_cast<std::size_t>(get<std::uint64_t>(in, kTraining));
   return out;
 }
 
@@ -93,18 +94,17 @@ void store_annealed(const std::filesystem::path& dir, XXH128_hash_t key, const A
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(fmt::format("{}: cannot create the cache folder: {}", dir.string(), ec.message()));
-  std::string bytes(kMagic, sizeof kMagic);
-  put(bytes, (pairs.black ? kBlack : 0u) | (pairs.mean_kept ? kMeanKept : 0u) | (pairs.trace.converged ? kConverged : 0u));
-  put(bytes, std::int32_t{pairs.trace.levels});
-  put(bytes, std::int32_t{pairs.trace.sweeps});
-  put(bytes, pairs.trace.binariness);
-  put(bytes, std::uint64_t{pairs.trace.training_size});
-  for (const std::vector<float>* v : {&pairs.start, &pairs.trained}) {
-    put(bytes, std::uint64_t{v->size()});
-    bytes.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(float));
-  }
-  put(bytes, std::uint64_t{XXH3_64bits(bytes.data(), bytes.size())});
-  write_file_atomically(anneal_file_path(dir, key), std::as_bytes(std::span(bytes.data(), bytes.size())));
+  std::vector<std::byte> bytes(kFixedBytes + (pairs.start.size() + pairs.trained.size()) * sizeof(float));
+  const std::span<std::byte> out(bytes);
+  std::copy(kMagic.begin(), kMagic.end(), out.begin());
+  put(out, kFlags, (pairs.black ? kBlack : 0u) | (pairs.mean_kept ? kMeanKept : 0u) | (pairs.trace.converged ? kConverged : 0u));
+  put(out, kLevels, std::int32_t{pairs.trace.levels});
+  put(out, kSweeps, std::int32_t{pairs.trace.sweeps});
+  put(out, kBinariness, pairs.trace.binariness);
+  put(out, kTraining, std::uint64_t{pairs.trace.training_size});
+  const std::size_t body = put_floats(out, put_floats(out, kStartCount, pairs.start), pairs.trained);
+  put(out, body, std::uint64_t{XXH3_64bits(bytes.data(), body)});
+  write_file_atomically(anneal_file_path(dir, key), std::span<const std::byte>(bytes));
 }
 
 } // namespace slf::cook::detail
