@@ -27,6 +27,7 @@ add_executable(slf_cooker_tests
   cooker/encode/codecs/degenerate_cluster_test.cpp
   cooker/encode/codecs/ceob_test.cpp
   cooker/encode/codecs/ceob_anneal_file_test.cpp
+  cooker/encode/codecs/singular_bases_test.cpp
   cooker/encode/codecs/cpca_test.cpp
   cooker/encode/codecs/sh_test.cpp
   cooker/encode/codecs/ksvd_test.cpp

@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
   app.add_option("--clusters", config.clusters, "tau: clusters (K-Means++, L1)")->check(CLI::Range(1, 65535));
   app.add_option("--exemplars", config.exemplars, "k: CEOB exemplar pairs per cluster")->check(CLI::Range(1, 65535));
   app.add_option("--atoms", config.atoms, "K-SVD atoms per cluster")->check(CLI::Range(1, 65535));
+  app.add_option("--ksvd-iterations", config.ksvd_iterations,
+                 "K-SVD: training iterations per cluster")
+      ->check(CLI::Range(1, 10000));
   app.add_option("--error", config.epsilon,
                  "CEOB epsilon: per-HRDF RMSE <= epsilon * peak with fewer than t coefficients where possible")
       ->check(CLI::Range(0.0, 1.0));

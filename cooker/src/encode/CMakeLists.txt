@@ -8,6 +8,7 @@ target_sources(slf_cooker PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/encode_object.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/codecs/ceob.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/codecs/ceob_anneal_file.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/codecs/singular_bases.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/codecs/cpca.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/codecs/sh.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/codecs/ksvd.cpp

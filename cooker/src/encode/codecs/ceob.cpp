@@ -28,6 +28,7 @@
 
 #include "slf/cook/cluster/kmeans.h"
 #include "slf/cook/common/random.h"
+#include "slf/cook/encode/codecs/singular_bases.h"
 #include "slf/core/encoded_plane.h"
 #include "slf/format/slf_format.h"
 #include "ceob_anneal_file.h"
@@ -74,34 +75,6 @@ Matrix random_orthogonal(int size, Rng& rng) {
     for (int i = 0; i < size; ++i) g(i, j) = rng.normal();
   Eigen::HouseholderQR<Matrix> qr(g);
   return qr.householderQ() * Matrix::Identity(size, size);
-}
-
-// Whether the columns of q are orthonormal to near machine precision.
-bool orthonormal(const Matrix& q) {
-  return ((q.transpose() * q) - Matrix::Identity(q.cols(), q.cols())).cwiseAbs().maxCoeff() < 1e-9;
-}
-
-// The singular bases (P, W) of a small square matrix Y = P Sigma W^T. Eigen 3.4.0's
-// divide-and-conquer SVD (Debian 12's) returns singular vectors that are not orthogonal for
-// rank-deficient matrices of 16 rows or more (defects up to 5e-2 measured on rank-1 24 x 24
-// inputs), which is exactly what clusters of repeated HRDFs (emitters) produce; exemplars built
-// from them break Parseval, and training diverged to NaN (issue 8). Two-sided Jacobi is
-// orthogonal on every rank but twice as slow at 32 x 32 (0.70 against 0.36 ms here), so it
-// only redoes the rare factorisations whose vectors fail the check.
-std::pair<Matrix, Matrix> singular_bases(const Matrix& y) {
-  {
-    const Eigen::BDCSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    if (orthonormal(svd.matrixU()) && orthonormal(svd.matrixV())) return {svd.matrixU(), svd.matrixV()};
-  }
-  const Eigen::JacobiSVD<Matrix> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return {svd.matrixU(), svd.matrixV()};
-}
-
-// The orthogonal factor of Y's polar decomposition, Y (Y^T Y)^(-1/2) = P W^T from the SVD
-// Y = P Sigma W^T (Eq. 2). Stable when Y is near singular, where the inverse square root is not.
-Matrix polar_factor(const Matrix& y) {
-  const auto [p, w] = singular_bases(y);
-  return p * w.transpose();
 }
 
 // Keeps the t largest-magnitude entries of p (ties: lower row-major position first), as S,
