@@ -2,13 +2,14 @@
 // slf-ceob-bench: where CEOB's encoding time goes on a baked object, and what training did per
 // cluster (docs/codecs.md, "Training, measured"). Reads a RawSlf cache entry (slf-cook --cache
 // writes them), clusters each plane as a cook does, then per plane and cluster trains with a
-// trace (levels, sweeps, whether the memberships became binary, whether the singular-basis
-// start was kept, seconds). The whole object is encoded first, as slf-cook would (its encode
+// trace (levels, sweeps, whether the memberships became binary, the refinement's sweeps and
+// gain, whether the singular-basis start was kept, seconds). The whole object is encoded first, as slf-cook would (its encode
 // time, bytes and Eq. 5 PSNR, annealing included); the per-cluster training runs afterwards
 // without the annealing memo, and --then-error re-encodes through it. Absolute times drift on a shared machine: compare
 // runs of one build, or variants measured back to back.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -88,8 +89,8 @@ int main(int argc, char** argv) {
              encoded.total_bytes(), raw_bytes_fp16(raw), static_cast<double>(raw_bytes_fp16(raw)) / encoded.total_bytes(),
              encoded.metrics[0].psnr_eq5, encoded.metrics[1].psnr_eq5, encoded.metrics[2].psnr_eq5, encoded.rgb.psnr_eq5);
   if (per_cluster) {
-    fmt::print("\n{:<5} {:>7} {:>6} {:>6} {:>7} {:>9} {:>10} {:>6} {:>8}\n", "plane", "cluster", "HRDFs", "train",
-               "levels", "sweeps", "binarity", "start", "seconds");
+    fmt::print("\n{:<5} {:>7} {:>6} {:>6} {:>7} {:>9} {:>10} {:>7} {:>9} {:>6} {:>8}\n", "plane", "cluster", "HRDFs", "train",
+               "levels", "sweeps", "binarity", "refine", "gain dB", "start", "seconds");
     double total = 0.0;
     int sweeps = 0;
     for (int p = 0; p < 3; ++p) {
@@ -111,11 +112,14 @@ int main(int argc, char** argv) {
         const double s = seconds_since(t0);
         total += s;
         sweeps += trace.sweeps;
-        fmt::print("{:<5} {:>7} {:>6} {:>6} {:>7} {:>9} {:>10.2e} {:>6} {:>8.3f}\n", kPlaneNames[p], c, set.count(),
-                   trace.training_size, trace.levels, trace.sweeps, trace.binariness, trace.kept_start ? "kept" : "-", s);
+        // The refinement's gain on the whole cluster, as a ratio of its errors before and after.
+        const double gain = trace.refine_after > 0.0 ? 10.0 * std::log10(trace.refine_before / trace.refine_after) : 0.0;
+        fmt::print("{:<5} {:>7} {:>6} {:>6} {:>7} {:>9} {:>10.2e} {:>6}{} {:>9.2f} {:>6} {:>8.3f}\n", kPlaneNames[p], c,
+                   set.count(), trace.training_size, trace.levels, trace.sweeps, trace.binariness, trace.refine_sweeps,
+                   trace.refine_converged ? " " : "+", gain, trace.kept_start ? "kept" : "-", s);
       }
     }
-    fmt::print("training, one thread: {:.2f} s, {} sweeps in all\n", total, sweeps);
+    fmt::print("training, one thread: {:.2f} s, {} sweeps in all (refine: + where it stopped at its cap)\n", total, sweeps);
   }
 
   for (const double e : then_errors) {

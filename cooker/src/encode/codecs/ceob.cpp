@@ -41,13 +41,19 @@ using MatrixF = Eigen::MatrixXf;
 using RowMatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Annealing schedule. beta is expressed relative to the mean HRDF energy so the schedule
-// does not depend on the data's units.
+// does not depend on the data's units. One sweep of the four updates per beta: up to four
+// sweeps, until the free energy settled to 1e-3, took 1.6x the time on the Figure 4 scene's
+// two objects for 1.4-2.0 dB less once the refinement follows (docs/codecs.md, "Training"),
+// since the refinement does on the whole cluster what the extra sweeps did on its subset.
 constexpr double kBetaStart = 0.5;
 constexpr double kBetaGrowth = 2.0;
 constexpr int kMaxLevels = 48;
-constexpr int kMaxSweepsPerLevel = 4;
-constexpr double kSweepTolerance = 1e-3; // relative change of the free energy
 constexpr double kNegligibleMembership = 1e-9;
+// The refinement (refine) stops when a sweep lowers the cluster's error by less than this
+// fraction, or after kMaxRefineSweeps sweeps.
+constexpr double kRefineTolerance = 1e-4;
+constexpr int kMaxRefineSweeps = 32;
+constexpr int kReassignEvery = 4;
 
 // One exemplar pair. The projections (the bulk of the work) run in float on uf/vf; the
 // Procrustes updates accumulate and factor in double.
@@ -238,6 +244,107 @@ struct Trainer {
     return (membership.array() - membership.array().round()).square().sum() / static_cast<double>(n());
   }
 };
+
+// The refinement after annealing (not in the paper): the beta -> infinity limit of Eq. 1-2 on
+// the whole cluster, where annealing saw only its training subset. Every HRDF (less `mu`) is
+// wholly in the pair whose t-sparse projection leaves the least error (M binary), then each
+// pair is refitted to its own HRDFs by the same Procrustes updates (U, then V with the new U,
+// weights 1). Each step minimises E = sum_i min_a ||H_i - U_a S_ia V_a^T||^2 over its block,
+// so E never grows in exact arithmetic; a sweep whose E did grow (rounding) is undone. It stops
+// when a sweep gains less than kRefineTolerance of E, or after kMaxRefineSweeps.
+//
+// Why: pairs annealed on half of a cluster fit the other half markedly worse (training on all
+// of the Figure 4 sphere's clusters instead of half gains 2.5 dB of Y, at 1.6x the time); the
+// refinement gets most of that back for the cost of a few encodings of the cluster, because
+// with binary memberships a pair's update reads only its own HRDFs (docs/codecs.md,
+// "Training"). The assignment runs on threads over the HRDFs and each pair's update on its
+// own thread, every sum in HRDF order: the same bits on any number of threads.
+void refine(std::vector<Exemplar>& ex, const HrdfSet& cluster, std::span<const float> mu, std::uint32_t t,
+            CeobTrace& out) {
+  const int m1 = cluster.m1, m2 = cluster.m2;
+  const std::size_t n = cluster.count(), k = ex.size();
+  const Eigen::Map<const RowMatrixF> mean(mu.data(), m1, m2);
+  const auto centred = [&](std::size_t i) -> MatrixF {
+    return Eigen::Map<const RowMatrixF>(cluster.hrdf(i).data(), m1, m2) - mean;
+  };
+  std::vector<SparseS> fit(n); // each HRDF's projection on its pair, t-sparse
+  std::vector<std::size_t> pair(n);
+  std::vector<double> error(n);
+  // The S update, and with `reassign` the assignment (every pair tried; else only the HRDF's
+  // own, which is exact for S at a fixed assignment and costs 1/k); returns E.
+  const auto assign = [&](bool reassign) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
+      SparseS candidate;
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        const MatrixF h = centred(i);
+        const double norm2 = h.cast<double>().squaredNorm();
+        error[i] = std::numeric_limits<double>::infinity();
+        for (std::size_t a = reassign ? 0 : pair[i]; a < (reassign ? k : pair[i] + 1); ++a) {
+          sparsify(MatrixF(ex[a].uf.transpose() * h * ex[a].vf), t, candidate);
+          const double e = std::max(0.0, norm2 - candidate.kept_energy); // Parseval, as update_s
+          if (e < error[i]) { // ties: the lower pair
+            error[i] = e;
+            pair[i] = a;
+            std::swap(fit[i], candidate);
+          }
+        }
+      }
+    });
+    return std::accumulate(error.begin(), error.end(), 0.0);
+  };
+  double e = assign(true);
+  out.refine_before = out.refine_after = e;
+  std::vector<std::vector<std::size_t>> members(k);
+  bool reassign = false;
+  for (int sweep = 0; sweep < kMaxRefineSweeps && e > 0.0; ++sweep) {
+    for (auto& m : members) m.clear();
+    for (std::size_t i = 0; i < n; ++i) members[pair[i]].push_back(i);
+    const std::vector<Exemplar> previous = ex;
+    tbb::parallel_for(std::size_t{0}, k, [&](std::size_t a) {
+      if (members[a].empty()) return;
+      Matrix y = Matrix::Zero(m1, m1); // Y_a = sum_i H_i V_a S_ia^T (Eq. 2, M_ia = 1)
+      for (std::size_t i : members[a]) {
+        const Matrix h = centred(i).cast<double>();
+        const SparseS& s = fit[i];
+        for (std::size_t j = 0; j < s.value.size(); ++j) y.col(s.row[j]).noalias() += s.value[j] * (h * ex[a].v.col(s.col[j]));
+      }
+      if (y.squaredNorm() > 0.0) ex[a].u = polar_factor(y);
+      Matrix z = Matrix::Zero(m2, m2); // Z_a = sum_i H_i^T U_a S_ia
+      for (std::size_t i : members[a]) {
+        const Matrix h = centred(i).cast<double>();
+        const SparseS& s = fit[i];
+        for (std::size_t j = 0; j < s.value.size(); ++j)
+          z.col(s.col[j]).noalias() += s.value[j] * (h.transpose() * ex[a].u.col(s.row[j]));
+      }
+      if (z.squaredNorm() > 0.0) ex[a].v = polar_factor(z);
+      ex[a].refresh();
+    });
+    // HRDFs change pairs rarely once annealed: they are reassigned every kReassignEvery sweeps,
+    // and after a sweep that gained too little at a fixed assignment.
+    reassign = reassign || sweep % kReassignEvery == kReassignEvery - 1;
+    const double next = assign(reassign);
+    ++out.refine_sweeps;
+    const bool gained = next < e;
+    if (gained) {
+      const double gain = (e - next) / e;
+      e = out.refine_after = next;
+      if (gain >= kRefineTolerance) {
+        reassign = false;
+        continue;
+      }
+    } else {
+      ex = previous; // no gain (rounding): the pairs before this sweep
+    }
+    if (reassign) {
+      out.refine_converged = true;
+      break;
+    }
+    // Too little gain at a fixed assignment: the next sweep reassigns, from the fits of the pairs kept.
+    if (!gained) e = out.refine_after = assign(true);
+    reassign = true;
+  }
+  if (e == 0.0) out.refine_converged = true;
+}
 
 // The stored layout: the cluster mean, then each pair as sqrt(m1) U then sqrt(m2) V (codec.h,
 // "storage scale"), so that a coefficient is S / sqrt(m1 m2), in radiance units.
@@ -672,13 +779,17 @@ TrainingStart start_from(const HrdfSet& cluster, const std::vector<std::size_t>&
   return s;
 }
 
-// Deterministic annealing (Eq. 1-2) from `start`: the trained pairs, packed with `mu`, or empty
-// where there is nothing to train (the training HRDFs all black: any basis is exact).
-std::vector<float> train_pairs(TrainingStart& start, std::span<const float> mu, const CodecParams& p, bool record,
-                               CeobTrace& out) {
+// Deterministic annealing (Eq. 1-2) from `start`, then the refinement on the whole `cluster`: the
+// trained pairs, packed with `mu`, or empty where there is nothing to train (the training HRDFs
+// all black: any basis is exact).
+std::vector<float> train_pairs(TrainingStart& start, const HrdfSet& cluster, std::span<const float> mu,
+                               const CodecParams& p, bool record, CeobTrace& out) {
   out.levels = out.sweeps = 0;
   out.converged = false;
   out.binariness = 0.0;
+  out.refine_sweeps = 0;
+  out.refine_before = out.refine_after = 0.0;
+  out.refine_converged = false;
   out.free_energy.clear();
   out.level.clear();
   const std::size_t count = start.h.size();
@@ -702,22 +813,15 @@ std::vector<float> train_pairs(TrainingStart& start, std::span<const float> mu, 
   for (int level = 0; level < kMaxLevels; ++level) {
     out.levels = level + 1;
     note(level);
-    double previous = tr.free_energy_cached();
-    for (int sweep = 0; sweep < kMaxSweepsPerLevel; ++sweep) {
-      ++out.sweeps;
-      tr.update_u();
-      note(level);
-      tr.update_v();
-      note(level);
-      tr.update_s();
-      note(level);
-      tr.update_m();
-      note(level);
-      const double current = tr.free_energy_cached();
-      const double change = std::abs(previous - current) / std::max(std::abs(previous), 1e-300);
-      previous = current;
-      if (change < kSweepTolerance) break;
-    }
+    ++out.sweeps;
+    tr.update_u();
+    note(level);
+    tr.update_v();
+    note(level);
+    tr.update_s();
+    note(level);
+    tr.update_m();
+    note(level);
     if (tr.binariness() < p.membership_tolerance) {
       out.converged = true;
       break;
@@ -725,6 +829,7 @@ std::vector<float> train_pairs(TrainingStart& start, std::span<const float> mu, 
     tr.beta *= kBetaGrowth;
   }
   out.binariness = tr.binariness();
+  refine(tr.ex, cluster, mu, p.t, out);
   return pack_dictionary(mu, tr.ex);
 }
 
@@ -758,7 +863,7 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
   // The paper's codec first: pairs for the HRDFs as they are.
   TrainingStart plain = start_from(cluster, picked, no_mean, p, seed);
   result.start = plain.packed;
-  if (p.anneal) result.trained = train_pairs(plain, no_mean, p, record, out);
+  if (p.anneal) result.trained = train_pairs(plain, cluster, no_mean, p, record, out);
   // The preview (no annealing) is the plain start: the comparison below encodes the cluster two
   // or three times, which made the editor's preview 0.35 s slower on the Figure 4 scene (2.1 s
   // after a change of tau, against 1.7 s).
@@ -790,7 +895,7 @@ AnnealedPairs anneal(const HrdfSet& cluster, const CodecParams& p, std::uint64_t
   }
   result.mean_kept = out.mean_kept = true;
   result.start = centred.packed;
-  result.trained = train_pairs(centred, mean, p, record, out);
+  result.trained = train_pairs(centred, cluster, mean, p, record, out);
   result.black = result.trained.empty(); // all equal to the mean: nothing left to encode
   return result;
 }
@@ -847,7 +952,7 @@ public:
   static constexpr std::size_t kMemoBytes = std::size_t{256} << 20;
   // Bump when annealing (or anything it calls) changes what it computes: entries on disk
   // outlive the build that wrote them.
-  static constexpr std::uint32_t kAnnealVersion = 1;
+  static constexpr std::uint32_t kAnnealVersion = 2; // 2: one sweep per level, then the refinement
 
   struct Key {
     XXH128_hash_t hash;

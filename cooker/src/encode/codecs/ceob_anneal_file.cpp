@@ -23,10 +23,11 @@ using format::get; // little-endian field access, as the .slf format's (slf_form
 using format::put;
 
 constexpr std::array<std::byte, 8> kMagic{std::byte{'S'}, std::byte{'L'}, std::byte{'F'}, std::byte{'A'},
-                                          std::byte{'N'}, std::byte{'N'}, std::byte{'L'}, std::byte{'1'}};
-constexpr std::uint32_t kBlack = 1, kMeanKept = 2, kConverged = 4;
+                                          std::byte{'N'}, std::byte{'N'}, std::byte{'L'}, std::byte{'2'}};
+constexpr std::uint32_t kBlack = 1, kMeanKept = 2, kConverged = 4, kRefineConverged = 8;
 // Field offsets (the header comment's order), then the start pairs' count at kStartCount.
-constexpr std::size_t kFlags = 8, kLevels = 12, kSweeps = 16, kBinariness = 20, kTraining = 28, kStartCount = 36;
+constexpr std::size_t kFlags = 8, kLevels = 12, kSweeps = 16, kBinariness = 20, kTraining = 28, kRefineSweeps = 36,
+                      kRefineBefore = 40, kRefineAfter = 48, kStartCount = 56;
 // Everything but the floats: the fields, two counts and the checksum.
 constexpr std::size_t kFixedBytes = kStartCount + 8 + 8 + 8;
 
@@ -87,6 +88,10 @@ std::optional<AnnealedPairs> load_annealed(const std::filesystem::path& dir, XXH
   out.trace.sweeps = get<std::int32_t>(in, kSweeps);
   out.trace.binariness = get<double>(in, kBinariness);
   out.trace.training_size = static_cast<std::size_t>(get<std::uint64_t>(in, kTraining));
+  out.trace.refine_sweeps = get<std::int32_t>(in, kRefineSweeps);
+  out.trace.refine_before = get<double>(in, kRefineBefore);
+  out.trace.refine_after = get<double>(in, kRefineAfter);
+  out.trace.refine_converged = (flags & kRefineConverged) != 0;
   return out;
 }
 
@@ -97,11 +102,15 @@ void store_annealed(const std::filesystem::path& dir, XXH128_hash_t key, const A
   std::vector<std::byte> bytes(kFixedBytes + (pairs.start.size() + pairs.trained.size()) * sizeof(float));
   const std::span<std::byte> out(bytes);
   std::copy(kMagic.begin(), kMagic.end(), out.begin());
-  put(out, kFlags, (pairs.black ? kBlack : 0u) | (pairs.mean_kept ? kMeanKept : 0u) | (pairs.trace.converged ? kConverged : 0u));
+  put(out, kFlags, (pairs.black ? kBlack : 0u) | (pairs.mean_kept ? kMeanKept : 0u) | (pairs.trace.converged ? kConverged : 0u) |
+                       (pairs.trace.refine_converged ? kRefineConverged : 0u));
   put(out, kLevels, std::int32_t{pairs.trace.levels});
   put(out, kSweeps, std::int32_t{pairs.trace.sweeps});
   put(out, kBinariness, pairs.trace.binariness);
   put(out, kTraining, std::uint64_t{pairs.trace.training_size});
+  put(out, kRefineSweeps, std::int32_t{pairs.trace.refine_sweeps});
+  put(out, kRefineBefore, pairs.trace.refine_before);
+  put(out, kRefineAfter, pairs.trace.refine_after);
   const std::size_t body = put_floats(out, put_floats(out, kStartCount, pairs.start), pairs.trained);
   put(out, body, std::uint64_t{XXH3_64bits(bytes.data(), body)});
   write_file_atomically(anneal_file_path(dir, key), std::span<const std::byte>(bytes));

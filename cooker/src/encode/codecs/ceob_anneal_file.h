@@ -5,11 +5,13 @@
 // with another epsilon or target, an editor session opened again) finishes from them instead of
 // annealing again, which at the paper's scale is most of a cook.
 //
-// File DIR/<32 hex digits of the memo key>.anneal, written atomically: "SLFANNL1", then u32
-// flags (bit 0: black, bit 1: the mean is kept, bit 2: the trace converged), i32 levels, i32
-// sweeps, f64 binariness, u64 training size, u64 and the floats of the start pairs, u64 and the
-// floats of the trained pairs (none for a black cluster), little-endian; then the XXH3-64 of
-// everything before it. A missing, short, corrupt or mismatching file (another dictionary
+// File DIR/<32 hex digits of the memo key>.anneal, written atomically: "SLFANNL2", then u32
+// flags (bit 0: black, bit 1: the mean is kept, bit 2: the annealing converged, bit 3: the
+// refinement converged), i32 levels, i32 sweeps, f64 binariness, u64 training size, i32
+// refinement sweeps, f64 the refined error before and after, u64 and the floats of the start
+// pairs, u64 and the floats of the trained pairs (none for a black cluster), little-endian;
+// then the XXH3-64 of everything before it. (Version 1, "SLFANNL1", had no refinement fields;
+// its entries are misses.) A missing, short, corrupt or mismatching file (another dictionary
 // size) is a miss, never an error.
 #pragma once
 

@@ -63,6 +63,10 @@ void expect_same(const TrainedDictionary& a, const CeobTrace& ta, const TrainedD
   EXPECT_EQ(ta.sweeps, tb.sweeps) << what;
   EXPECT_EQ(ta.binariness, tb.binariness) << what;
   EXPECT_EQ(ta.converged, tb.converged) << what;
+  EXPECT_EQ(ta.refine_sweeps, tb.refine_sweeps) << what;
+  EXPECT_EQ(ta.refine_before, tb.refine_before) << what;
+  EXPECT_EQ(ta.refine_after, tb.refine_after) << what;
+  EXPECT_EQ(ta.refine_converged, tb.refine_converged) << what;
   EXPECT_EQ(ta.training_size, tb.training_size) << what;
   EXPECT_EQ(ta.kept_start, tb.kept_start) << what;
   EXPECT_EQ(ta.mean_kept, tb.mean_kept) << what;

@@ -242,6 +242,32 @@ TEST(Ceob, TrainingEndsWithBinaryMemberships) {
   EXPECT_EQ(trace.training_size, 16u); // 50% of 32
 }
 
+// The refinement after annealing (ceob.cpp, refine) runs on the whole cluster, where annealing
+// saw half of it: the cluster's error falls, and the error it reports bounds what the trained
+// pairs give the cluster's HRDFs when they are encoded.
+TEST(Ceob, RefinementLowersTheWholeClustersErrorAndReportsIt) {
+  const HrdfPlane p = lobe_plane(40, kM1, kM2, 6);
+  CodecParams params = small_params();
+  params.cluster_means = false; // the pairs encode the HRDFs as they are
+  params.storage_fp16 = false;
+  CeobTrace trace;
+  const TrainedDictionary d = train_ceob(as_set(p), params, 2, &trace, false, /*memo=*/false);
+  EXPECT_EQ(trace.training_size, 20u);
+  ASSERT_GT(trace.refine_sweeps, 0);
+  EXPECT_LT(trace.refine_after, 0.9 * trace.refine_before);
+  ASSERT_FALSE(trace.kept_start);
+  double error = 0.0;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    const HrdfCode code = ceob_codec().encode(d.values, p.hrdf(i), params, kM1, kM2);
+    double total = 0.0, kept = 0.0;
+    for (float v : p.hrdf(i)) total += static_cast<double>(v) * v;
+    for (const Coefficient& c : code.coefficients) kept += static_cast<double>(kM1 * kM2) * c.value * c.value; // Parseval
+    error += total - kept;
+  }
+  EXPECT_LE(error, trace.refine_after * (1.0 + 1e-4));
+  EXPECT_GT(error, 0.0);
+}
+
 TEST(Ceob, ParsevalDroppedEnergyIsTheReconstructionError) {
   const HrdfPlane p = lobe_plane(30, kM1, kM2, 4);
   const CodecParams params = small_params();

@@ -11,7 +11,12 @@
 //   F = sum_ia M_ia E_ia + (1/beta) sum_ia M_ia log M_ia,  E_ia = ||H_i - U_a S_ia V_a^T||^2
 // over its own block (S: Parseval + hard threshold; U, V: orthogonal Procrustes, the polar
 // factor of Y (or Z) from its SVD; M: the softmax of Eq. 2), so F never increases at a
-// fixed beta. Training stops when M is near binary (Section 4).
+// fixed beta. Annealing stops when M is near binary (Section 4).
+//
+// Not in the paper: annealing runs on a subset of the cluster (the training fraction), and its
+// pairs then fit the rest of the cluster worse than the subset; a refinement on the whole
+// cluster follows, the beta -> infinity limit of the same updates (every HRDF wholly in its
+// best pair), until a sweep gains less than a tolerance (ceob.cpp, refine; docs/codecs.md).
 //
 // Testing (encode) projects an HRDF onto every exemplar pair of its cluster, nullifies the
 // smallest coefficients greedily while the error stays within epsilon (docs/codecs.md), and
@@ -56,6 +61,13 @@ struct CeobTrace {
   double binariness = 0.0; // ||M - round(M)||^2 / n_train at the end
   bool converged = false;  // binariness fell below membership_tolerance within the level cap
   std::size_t training_size = 0;
+  // The refinement on the whole cluster after annealing (ceob.cpp, refine): its sweeps, the
+  // summed squared error of the HRDFs' best t-sparse fits before and after (Parseval, in the
+  // units of the HRDFs squared), and whether it stopped because a sweep gained less than
+  // its tolerance (else it reached its sweep cap).
+  int refine_sweeps = 0;
+  double refine_before = 0.0, refine_after = 0.0;
+  bool refine_converged = false;
   bool kept_start = false; // the singular-basis start encoded the cluster better than training
   bool mean_kept = false;  // the pairs encode the HRDFs less the cluster mean (CodecParams::cluster_means)
 };
