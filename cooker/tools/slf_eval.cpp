@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   app.add_option("--exemplars", config.exemplars, "k: CEOB exemplar pairs per cluster")->check(CLI::Range(1, 65535));
   app.add_option("--atoms", config.atoms, "K-SVD atoms per cluster")->check(CLI::Range(1, 65535));
   app.add_option("--ksvd-iterations", config.ksvd_iterations,
-                 "K-SVD: training iterations per cluster")
+                 "K-SVD: the most training iterations per cluster (it stops once an iteration gains less than 1e-3 of the error)")
       ->check(CLI::Range(1, 10000));
   app.add_option("--error", config.epsilon,
                  "CEOB epsilon: per-HRDF RMSE <= epsilon * peak with fewer than t coefficients where possible")

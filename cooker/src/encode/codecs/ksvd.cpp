@@ -60,6 +60,12 @@ constexpr double kCorrelationFloor = 1e-24;
 // lowers the error anyway, so the cap only trades speed for precision.
 constexpr int kMaxPowerSteps = 12;
 constexpr double kPowerTolerance = 1e-10;
+// Training stops once an iteration lowers the cluster's error by less than this fraction of it
+// (else after ksvd_iterations). Measured on the baked Figure 4 sphere (900 HRDFs, tau 8, 64
+// atoms, t = 16, Y): 25-45 iterations on its large clusters, 44.38 dB Eq. 5 in 1.65 s, against
+// 43.95 dB in 0.41 s for the 10 fixed iterations it replaces, 44.47 dB in 4.76 s at 1e-4 and
+// 44.50 dB after 300 iterations (docs/codecs.md, "K-SVD").
+constexpr double kConvergedDecrease = 1e-3;
 
 // A sparse code in double: atom ids and their coefficients, in selection order.
 struct SparseCode {
@@ -443,11 +449,16 @@ TrainedDictionary train_ksvd(const HrdfSet& cluster, const CodecParams& params, 
   KsvdTrace local;
   const Index t = static_cast<Index>(params.t);
   for (std::uint32_t iteration = 0; iteration < params.ksvd_iterations; ++iteration) {
+    const double before = s.total;
     sparse_coding(data, s, t);
     if (try_atom_swap(data, s, t)) ++local.swapped_atoms;
     local.replaced_atoms += replace_unused_atoms(data, s, rng);
     dictionary_update(s);
     local.error_per_iteration.push_back(s.total);
+    if (!(before - s.total > kConvergedDecrease * before)) { // the error never grows (above)
+      local.converged = true;
+      break;
+    }
   }
   if (trace) *trace = std::move(local);
 

@@ -156,7 +156,15 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnNoisySparseData) {
   const std::vector<float> values = sparse_data(hidden, m, k, n, t, 0.02, rng);
   KsvdTrace trace;
   const std::vector<float> d = train_ksvd(make_set(values, m1, m2), ksvd_params(k, t, 20), 5, &trace).values;
-  ASSERT_EQ(trace.error_per_iteration.size(), 20u);
+  ASSERT_GE(trace.error_per_iteration.size(), 2u);
+  ASSERT_LE(trace.error_per_iteration.size(), 20u);
+  // It stopped where an iteration gained less than 1e-3 of the error, or at the cap.
+  const std::vector<double>& e = trace.error_per_iteration;
+  if (e.size() < 20u) {
+    EXPECT_TRUE(trace.converged);
+    EXPECT_LE(e[e.size() - 2] - e.back(), 1e-3 * e[e.size() - 2]);
+  }
+  for (std::size_t j = 1; j + 1 < e.size(); ++j) EXPECT_GT(e[j - 1] - e[j], 1e-3 * e[j - 1]) << "iteration " << j;
   expect_non_increasing(trace);
   // It learns something, too: well below the first iteration's error.
   EXPECT_LT(trace.error_per_iteration.back(), 0.25 * trace.error_per_iteration.front());
@@ -170,7 +178,7 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnLobes) {
   for (std::uint32_t t : {1u, 3u, 8u}) {
     KsvdTrace trace;
     const std::vector<float> d = train_ksvd(make_set(values, m1, m2), ksvd_params(k, t, 12), 3, &trace).values;
-    ASSERT_EQ(trace.error_per_iteration.size(), 12u);
+    ASSERT_LE(trace.error_per_iteration.size(), 12u);
     expect_non_increasing(trace);
     EXPECT_LT(trace.error_per_iteration.back(), trace.error_per_iteration.front()) << "t = " << t;
     expect_storage_norm_atoms(d, m, k);
@@ -208,7 +216,9 @@ TEST(KsvdTraining, AtomsHaveTheStorageNormInEveryRegime) {
   const std::vector<float> zeros(5 * m, 0.0f);
   KsvdTrace trace;
   expect_storage_norm_atoms(train_ksvd(make_set(zeros, m1, m2), ksvd_params(6, 2, 3), 1, &trace).values, m, 6);
-  EXPECT_EQ(trace.replaced_atoms, 3u * 6u); // nothing is ever used
+  EXPECT_EQ(trace.replaced_atoms, 6u); // nothing is used; nothing to gain: one iteration
+  EXPECT_EQ(trace.error_per_iteration.size(), 1u);
+  EXPECT_TRUE(trace.converged);
   EXPECT_EQ(trace.error_per_iteration.back(), 0.0);
 }
 

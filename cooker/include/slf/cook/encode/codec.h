@@ -51,8 +51,10 @@ struct CodecParams {
   // CEOB: encode a cluster's HRDFs less their mean where that measures better (ceob.h); false
   // is the paper's codec, with no mean.
   bool cluster_means = true;
-  // K-SVD: dictionary-update iterations.
-  std::uint32_t ksvd_iterations = 10;
+  // K-SVD: the most training iterations; training stops earlier once an iteration gains less
+  // than 1e-3 of the error (ksvd.h). 100 is well above the 25-45 the baked Figure 4 sphere's
+  // clusters take.
+  std::uint32_t ksvd_iterations = 100;
   // Whether coefficients will be stored at fp16 (encode_plane sets it from
   // EncodeOptions::round_to_fp16): CEOB then checks epsilon with the rounded values.
   bool storage_fp16 = false;

@@ -24,7 +24,7 @@ struct SweepConfig {
   std::size_t clusters = 8;    // tau, shared by the clustered methods
   std::uint32_t exemplars = 16; // CEOB k (the paper: 16)
   std::uint32_t atoms = 64;     // the dictionary size of methods without exemplars that have one: K-SVD (the paper: 64)
-  std::uint32_t ksvd_iterations = 10;
+  std::uint32_t ksvd_iterations = 100; // at most (CodecParams::ksvd_iterations)
   double train_fraction = 0.5;
   double epsilon = 0.0; // CEOB's error threshold; 0 keeps exactly t coefficients
   std::uint64_t seed = 1;

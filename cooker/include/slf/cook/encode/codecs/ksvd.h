@@ -8,7 +8,8 @@
 // 1993 (OMP).
 //
 // Each HRDF y (m = m1*m2 values) is approximated as D x with D an m x K dictionary of
-// unit-norm atoms and x at most t non-zeros. Training alternates, for ksvd_iterations rounds:
+// unit-norm atoms and x at most t non-zeros. Training alternates, until an iteration lowers the
+// error by less than 1e-3 of it (at most ksvd_iterations rounds):
 //   1. sparse coding: OMP gives each training HRDF a t-sparse code in the current D;
 //   2. atom swap (a monotone form of Aharon et al.'s atom replacement): the atom carrying the
 //      least coefficient energy is tentatively replaced by the principal direction of the
@@ -45,7 +46,7 @@ inline constexpr std::uint32_t kDefaultAtoms = 64; // k, the paper's (at least: 
 
 // What train_ksvd did, for tests and tuning.
 struct KsvdTrace {
-  // ||Y - DX||_F^2 over the cluster (in double) after each iteration: ksvd_iterations
+  // ||Y - DX||_F^2 over the cluster (in double) after each iteration: at most ksvd_iterations
   // entries, non-increasing. It is the sum of the training residuals the algorithm keeps up
   // to date, which equals the freshly recomputed error up to rounding (~1e-12 relative).
   std::vector<double> error_per_iteration;
@@ -53,13 +54,16 @@ struct KsvdTrace {
   std::uint32_t replaced_atoms = 0;
   // Atom swaps that were kept (at most one per iteration).
   std::uint32_t swapped_atoms = 0;
+  // Training stopped because an iteration lowered the error by less than 1e-3 of it (else it
+  // ran ksvd_iterations).
+  bool converged = false;
 };
 
 // Trains one cluster's dictionary: m x params.k floats, row-major D(alpha, atom), atoms of
 // norm sqrt(m) (unit atoms at the storage scale of codec.h; m = cluster.hrdf_size()), ordered
 // by use: the atoms the cluster's final codes use, most used first (TrainedDictionary::useful
-// of them), then the unused ones. params.t atoms per training HRDF, params.ksvd_iterations
-// iterations.
+// of them), then the unused ones. params.t atoms per training HRDF, at most
+// params.ksvd_iterations iterations (fewer once they converge: KsvdTrace::converged).
 // Initialisation: params.k distinct training HRDFs chosen with Rng(seed), normalised (the
 // usual choice, Aharon et al. 2006 Section V). A cluster with fewer HRDFs than atoms, or
 // all-zero HRDFs, fills the remaining atoms with normalised Gaussian vectors from the same Rng.
