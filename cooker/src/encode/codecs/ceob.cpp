@@ -251,13 +251,14 @@ struct Trainer {
 // pair is refitted to its own HRDFs by the same Procrustes updates (U, then V with the new U,
 // weights 1). Each step minimises E = sum_i min_a ||H_i - U_a S_ia V_a^T||^2 over its block,
 // so E never grows in exact arithmetic; a sweep whose E did grow (rounding) is undone. It stops
-// when a sweep gains less than kRefineTolerance of E, or after kMaxRefineSweeps.
+// when a sweep that reassigned every HRDF gains less than kRefineTolerance of E, or after
+// kMaxRefineSweeps.
 //
 // Why: pairs annealed on half of a cluster fit the other half markedly worse (training on all
 // of the Figure 4 sphere's clusters instead of half gains 2.5 dB of Y, at 1.6x the time); the
 // refinement gets most of that back for the cost of a few encodings of the cluster, because
 // with binary memberships a pair's update reads only its own HRDFs (docs/codecs.md,
-// "Training"). The assignment runs on threads over the HRDFs and each pair's update on its
+// "Refinement on the whole cluster"). The assignment runs on threads over the HRDFs and each pair's update on its
 // own thread, every sum in HRDF order: the same bits on any number of threads.
 void refine(std::vector<Exemplar>& ex, const HrdfSet& cluster, std::span<const float> mu, std::uint32_t t,
             CeobTrace& out) {

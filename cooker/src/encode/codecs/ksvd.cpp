@@ -61,11 +61,14 @@ constexpr double kCorrelationFloor = 1e-24;
 constexpr int kMaxPowerSteps = 12;
 constexpr double kPowerTolerance = 1e-10;
 // Training stops once an iteration lowers the cluster's error by less than this fraction of it
-// (else after ksvd_iterations). Measured on the baked Figure 4 sphere (900 HRDFs, tau 8, 64
-// atoms, t = 16, Y): 25-45 iterations on its large clusters, 44.38 dB Eq. 5 in 1.65 s, against
-// 43.95 dB in 0.41 s for the 10 fixed iterations it replaces, 44.47 dB in 4.76 s at 1e-4 and
-// 44.50 dB after 300 iterations (docs/codecs.md, "K-SVD").
+// (else after ksvd_iterations), but not before kMinIterations: on smooth data the error can
+// level off for a few early iterations and fall again, and a stop there lost 0.85 dB on the
+// baked rough (alpha 0.5) Figure 4 sphere against the 10 fixed iterations this replaces.
+// Measured on the baked alpha 0.05 sphere (900 HRDFs, tau 8, 64 atoms, t = 16, Y): 25-45
+// iterations on its large clusters, within about 0.1 dB of 300 iterations (docs/codecs.md,
+// "K-SVD").
 constexpr double kConvergedDecrease = 1e-3;
+constexpr std::uint32_t kMinIterations = 10;
 
 // A sparse code in double: atom ids and their coefficients, in selection order.
 struct SparseCode {
@@ -223,6 +226,28 @@ void sparse_coding(const TrainingData& data, TrainingState& s, Index t) {
     consider(omp(a0, data.energy[iu], t, gram_column));
   }
   s.total = total_of(s.error);
+}
+
+// What encoding would give with dictionary d: each training HRDF coded by plain OMP (as
+// omp_encode codes it, without the training's refits and previous codes), the squared errors
+// summed in index order, and how many codes use each atom.
+struct OmpFit {
+  double error = 0.0;
+  std::vector<std::size_t> uses;
+};
+
+OmpFit omp_fit(const TrainingData& data, const MatrixXd& d, Index t) {
+  const MatrixXd gram = d.transpose() * d;
+  const MatrixXd alpha0 = d.transpose() * data.y;
+  const auto gram_column = [&gram](Index k, Eigen::Ref<VectorXd> out) { out = gram.col(k); };
+  OmpFit out;
+  out.uses.assign(static_cast<std::size_t>(d.cols()), 0);
+  for (Index i = 0; i < data.y.cols(); ++i) {
+    const SparseCode code = omp(alpha0.col(i), data.energy[static_cast<std::size_t>(i)], t, gram_column);
+    out.error += residual_of(d, data.y.col(i), code).squaredNorm();
+    for (Index k : code.atoms) ++out.uses[static_cast<std::size_t>(k)];
+  }
+  return out;
 }
 
 // The unit vector u maximising sum_i (u^T r_i)^2, the top left singular vector of R, by the
@@ -448,6 +473,13 @@ TrainedDictionary train_ksvd(const HrdfSet& cluster, const CodecParams& params, 
 
   KsvdTrace local;
   const Index t = static_cast<Index>(params.t);
+  // The training error never grows, but what plain OMP gives with the dictionary (the encoding)
+  // can, as the training's codes (the best of OMP, a refit and the previous code) drift from what
+  // OMP would choose: on the baked rough (alpha 0.5) Figure 4 sphere, 100 iterations encoded
+  // 0.85 dB worse than 10. So every iteration's dictionary is measured as the encoding will use
+  // it, and the best one is kept (the initial one included).
+  OmpFit best = omp_fit(data, s.d, t);
+  MatrixXd best_d = s.d;
   for (std::uint32_t iteration = 0; iteration < params.ksvd_iterations; ++iteration) {
     const double before = s.total;
     sparse_coding(data, s, t);
@@ -455,20 +487,26 @@ TrainedDictionary train_ksvd(const HrdfSet& cluster, const CodecParams& params, 
     local.replaced_atoms += replace_unused_atoms(data, s, rng);
     dictionary_update(s);
     local.error_per_iteration.push_back(s.total);
-    if (!(before - s.total > kConvergedDecrease * before)) { // the error never grows (above)
+    OmpFit fit = omp_fit(data, s.d, t);
+    local.encoding_error_per_iteration.push_back(fit.error);
+    if (fit.error < best.error) {
+      best = std::move(fit);
+      best_d = s.d;
+      local.best_iteration = iteration + 1;
+    }
+    // The training error never grows (above); once it is zero there is nothing left to gain.
+    if (s.total == 0.0 || (iteration + 1 >= kMinIterations && !(before - s.total > kConvergedDecrease * before))) {
       local.converged = true;
       break;
     }
   }
   if (trace) *trace = std::move(local);
 
-  // Ordered by use: the atoms that the final codes of the cluster use, most used first, then
-  // the rest. An atom no code uses can go without changing any code (OMP never selects it),
-  // so a cluster of few distinct HRDFs needs few atoms (Codec::train).
-  sparse_coding(data, s, t);
-  std::vector<std::size_t> uses(static_cast<std::size_t>(atoms), 0);
-  for (const SparseCode& c : s.codes)
-    for (Index k : c.atoms) ++uses[static_cast<std::size_t>(k)];
+  // Ordered by use: the atoms that the cluster's OMP codes use, most used first, then the
+  // rest. An atom no code uses can go without changing any code (OMP never selects it), so a
+  // cluster of few distinct HRDFs needs few atoms (Codec::train).
+  s.d = best_d;
+  const std::vector<std::size_t>& uses = best.uses;
   std::vector<Index> order(static_cast<std::size_t>(atoms));
   std::iota(order.begin(), order.end(), Index{0});
   std::stable_sort(order.begin(), order.end(),

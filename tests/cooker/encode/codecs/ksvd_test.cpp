@@ -156,15 +156,14 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnNoisySparseData) {
   const std::vector<float> values = sparse_data(hidden, m, k, n, t, 0.02, rng);
   KsvdTrace trace;
   const std::vector<float> d = train_ksvd(make_set(values, m1, m2), ksvd_params(k, t, 20), 5, &trace).values;
-  ASSERT_GE(trace.error_per_iteration.size(), 2u);
-  ASSERT_LE(trace.error_per_iteration.size(), 20u);
-  // It stopped where an iteration gained less than 1e-3 of the error, or at the cap.
+  // At least 10 iterations (ksvd.cpp, kMinIterations), then it stops where an iteration gained
+  // less than 1e-3 of the error, or at the cap of 20.
   const std::vector<double>& e = trace.error_per_iteration;
-  if (e.size() < 20u) {
-    EXPECT_TRUE(trace.converged);
-    EXPECT_LE(e[e.size() - 2] - e.back(), 1e-3 * e[e.size() - 2]);
-  }
-  for (std::size_t j = 1; j + 1 < e.size(); ++j) EXPECT_GT(e[j - 1] - e[j], 1e-3 * e[j - 1]) << "iteration " << j;
+  ASSERT_GE(e.size(), 10u);
+  ASSERT_LE(e.size(), 20u);
+  EXPECT_EQ(trace.converged, e.size() < 20u || e[18] - e[19] <= 1e-3 * e[18]);
+  if (trace.converged) EXPECT_LE(e[e.size() - 2] - e.back(), 1e-3 * e[e.size() - 2]);
+  for (std::size_t j = 10; j + 1 < e.size(); ++j) EXPECT_GT(e[j - 1] - e[j], 1e-3 * e[j - 1]) << "iteration " << j + 1;
   expect_non_increasing(trace);
   // It learns something, too: well below the first iteration's error.
   EXPECT_LT(trace.error_per_iteration.back(), 0.25 * trace.error_per_iteration.front());
@@ -183,6 +182,28 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnLobes) {
     EXPECT_LT(trace.error_per_iteration.back(), trace.error_per_iteration.front()) << "t = " << t;
     expect_storage_norm_atoms(d, m, k);
   }
+}
+
+// The returned dictionary is the iteration's that plain OMP (the encoding) codes the cluster
+// best with, which the training error alone does not pick: the encoding of the cluster with it
+// has the error the trace records for that iteration, and no iteration's is lower.
+TEST(KsvdTraining, KeepsTheDictionaryThatEncodesBest) {
+  Rng rng(13);
+  const int m1 = 8, m2 = 4, m = 32, k = 16, n = 80, t = 3;
+  const std::vector<float> values = lobe_data(m1, m2, n, rng);
+  const HrdfSet set = make_set(values, m1, m2);
+  KsvdTrace trace;
+  const std::vector<float> d = train_ksvd(set, ksvd_params(k, t, 30), 3, &trace).values;
+  const std::vector<double>& encoding = trace.encoding_error_per_iteration;
+  ASSERT_EQ(encoding.size(), trace.error_per_iteration.size());
+  ASSERT_GE(trace.best_iteration, 1u); // training improved on the initial dictionary
+  ASSERT_LE(trace.best_iteration, encoding.size());
+  const double chosen = encoding[trace.best_iteration - 1];
+  for (double e : encoding) EXPECT_GE(e, chosen);
+  double energy = 0.0;
+  for (float v : values) energy += static_cast<double>(v) * v;
+  const double stored = relative_encoding_error(set, d, k, t); // float atoms at the storage scale
+  EXPECT_NEAR(stored * stored * energy, chosen, 1e-4 * energy);
 }
 
 TEST(KsvdTraining, ReconstructsExactlySparseData) {

@@ -8,8 +8,8 @@
 // 1993 (OMP).
 //
 // Each HRDF y (m = m1*m2 values) is approximated as D x with D an m x K dictionary of
-// unit-norm atoms and x at most t non-zeros. Training alternates, until an iteration lowers the
-// error by less than 1e-3 of it (at most ksvd_iterations rounds):
+// unit-norm atoms and x at most t non-zeros. Training alternates, until an iteration after the
+// tenth lowers the error by less than 1e-3 of it (at most ksvd_iterations rounds):
 //   1. sparse coding: OMP gives each training HRDF a t-sparse code in the current D;
 //   2. atom swap (a monotone form of Aharon et al.'s atom replacement): the atom carrying the
 //      least coefficient energy is tentatively replaced by the principal direction of the
@@ -54,16 +54,22 @@ struct KsvdTrace {
   std::uint32_t replaced_atoms = 0;
   // Atom swaps that were kept (at most one per iteration).
   std::uint32_t swapped_atoms = 0;
-  // Training stopped because an iteration lowered the error by less than 1e-3 of it (else it
-  // ran ksvd_iterations).
+  // Training stopped because an iteration (the tenth or later) lowered the error by less than
+  // 1e-3 of it, or the error reached zero (else it ran ksvd_iterations).
   bool converged = false;
+  // What plain OMP (the encoding) gives the cluster with each iteration's dictionary, and the
+  // iteration whose dictionary is returned: the one OMP encodes best (0: the initial one).
+  std::vector<double> encoding_error_per_iteration;
+  std::uint32_t best_iteration = 0;
 };
 
 // Trains one cluster's dictionary: m x params.k floats, row-major D(alpha, atom), atoms of
 // norm sqrt(m) (unit atoms at the storage scale of codec.h; m = cluster.hrdf_size()), ordered
 // by use: the atoms the cluster's final codes use, most used first (TrainedDictionary::useful
 // of them), then the unused ones. params.t atoms per training HRDF, at most
-// params.ksvd_iterations iterations (fewer once they converge: KsvdTrace::converged).
+// params.ksvd_iterations iterations (fewer once they converge: KsvdTrace::converged); the
+// dictionary returned is the iteration's that plain OMP encodes the cluster best with
+// (KsvdTrace::best_iteration).
 // Initialisation: params.k distinct training HRDFs chosen with Rng(seed), normalised (the
 // usual choice, Aharon et al. 2006 Section V). A cluster with fewer HRDFs than atoms, or
 // all-zero HRDFs, fills the remaining atoms with normalised Gaussian vectors from the same Rng.
