@@ -3,10 +3,11 @@
 // cluster (docs/codecs.md, "Training, measured"). Reads a RawSlf cache entry (slf-cook --cache
 // writes them), clusters each plane as a cook does, then per plane and cluster trains with a
 // trace (levels, sweeps, whether the memberships became binary, the refinement's sweeps and
-// gain, whether the singular-basis start was kept, seconds). The whole object is encoded first, as slf-cook would (its encode
-// time, bytes and Eq. 5 PSNR, annealing included); the per-cluster training runs afterwards
-// without the annealing memo, and --then-error re-encodes through it. Absolute times drift on a shared machine: compare
-// runs of one build, or variants measured back to back.
+// gain, whether the singular-basis start was kept, seconds). The whole object is encoded first,
+// as slf-cook would (its encode time, bytes and Eq. 5 PSNR, annealing included); the
+// per-cluster training runs afterwards without the annealing memo, and --then-error re-encodes
+// through it. Absolute times drift on a shared machine: compare runs of one build, or variants
+// measured back to back.
 #include <algorithm>
 #include <chrono>
 #include <cmath>

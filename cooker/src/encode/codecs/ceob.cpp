@@ -340,8 +340,17 @@ void refine(std::vector<Exemplar>& ex, const HrdfSet& cluster, std::span<const f
       out.refine_converged = true;
       break;
     }
-    // Too little gain at a fixed assignment: the next sweep reassigns, from the fits of the pairs kept.
-    if (!gained) e = out.refine_after = assign(true);
+    // Too little gain at a fixed assignment: the next sweep reassigns, from the fits of the pairs
+    // kept. Where the sweep was undone and reassigning them moves no HRDF, the next sweep would
+    // repeat the undone one exactly: done.
+    if (!gained) {
+      const std::vector<std::size_t> before = pair;
+      e = out.refine_after = assign(true);
+      if (pair == before) {
+        out.refine_converged = true;
+        break;
+      }
+    }
     reassign = true;
   }
   if (e == 0.0) out.refine_converged = true;

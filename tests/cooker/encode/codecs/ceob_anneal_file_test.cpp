@@ -80,7 +80,7 @@ TEST_F(CeobAnnealFile, AnEntryReadBackGivesWhatAnnealingAfreshGives) {
   CodecParams params{.k = 4, .t = 8, .epsilon = 0.0, .peak = 4.0};
   params.storage_fp16 = true; // as encode_plane sets it: the means' choice measures at storage precision
   params.ceob_memo = use_;
-  bool some_mean = false;
+  bool some_mean = false, some_refined = false, some_refine_converged = false;
   for (const HrdfPlane* p : {&lobes, static_cast<const HrdfPlane*>(&offset), static_cast<const HrdfPlane*>(&black)}) {
     CeobTrace fresh_trace, first_trace, read_trace, eps_trace, eps_fresh_trace;
     const TrainedDictionary fresh = train_ceob(as_set(*p), params, 9, &fresh_trace, false, /*memo=*/false);
@@ -105,8 +105,12 @@ TEST_F(CeobAnnealFile, AnEntryReadBackGivesWhatAnnealingAfreshGives) {
     expect_same(from_disk, eps_trace, train_ceob(as_set(*p), eps, 9, &eps_fresh_trace, false, false), eps_fresh_trace,
                 "another epsilon");
     some_mean = some_mean || fresh_trace.mean_kept;
+    some_refined = some_refined || fresh_trace.refine_sweeps > 0;
+    some_refine_converged = some_refine_converged || (fresh_trace.refine_sweeps > 0 && fresh_trace.refine_converged);
   }
   EXPECT_TRUE(some_mean) << "no cluster of the test kept its mean: the flag's round trip went untested";
+  EXPECT_TRUE(some_refined) << "no cluster was refined: the refinement fields' round trip went untested";
+  EXPECT_TRUE(some_refine_converged) << "no refinement converged: its flag's round trip went untested";
   EXPECT_EQ(entries().size(), 3u);
 }
 

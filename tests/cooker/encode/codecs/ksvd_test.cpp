@@ -163,7 +163,7 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnNoisySparseData) {
   ASSERT_LE(e.size(), 20u);
   EXPECT_EQ(trace.converged, e.size() < 20u || e[18] - e[19] <= 1e-3 * e[18]);
   if (trace.converged) EXPECT_LE(e[e.size() - 2] - e.back(), 1e-3 * e[e.size() - 2]);
-  for (std::size_t j = 10; j + 1 < e.size(); ++j) EXPECT_GT(e[j - 1] - e[j], 1e-3 * e[j - 1]) << "iteration " << j + 1;
+  for (std::size_t j = 9; j + 1 < e.size(); ++j) EXPECT_GT(e[j - 1] - e[j], 1e-3 * e[j - 1]) << "iteration " << j + 1;
   expect_non_increasing(trace);
   // It learns something, too: well below the first iteration's error.
   EXPECT_LT(trace.error_per_iteration.back(), 0.25 * trace.error_per_iteration.front());
@@ -177,6 +177,7 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnLobes) {
   for (std::uint32_t t : {1u, 3u, 8u}) {
     KsvdTrace trace;
     const std::vector<float> d = train_ksvd(make_set(values, m1, m2), ksvd_params(k, t, 12), 3, &trace).values;
+    ASSERT_GE(trace.error_per_iteration.size(), 10u); // never stops before the tenth
     ASSERT_LE(trace.error_per_iteration.size(), 12u);
     expect_non_increasing(trace);
     EXPECT_LT(trace.error_per_iteration.back(), trace.error_per_iteration.front()) << "t = " << t;
@@ -185,11 +186,11 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnLobes) {
 }
 
 // The returned dictionary is the iteration's that plain OMP (the encoding) codes the cluster
-// best with, which the training error alone does not pick: the encoding of the cluster with it
-// has the error the trace records for that iteration, and no iteration's is lower.
+// best with: encoding the cluster with what train_ksvd returns gives the error the trace
+// records for that iteration, and no iteration's recorded error is lower.
 TEST(KsvdTraining, KeepsTheDictionaryThatEncodesBest) {
   Rng rng(13);
-  const int m1 = 8, m2 = 4, m = 32, k = 16, n = 80, t = 3;
+  const int m1 = 8, m2 = 4, k = 16, n = 80, t = 3;
   const std::vector<float> values = lobe_data(m1, m2, n, rng);
   const HrdfSet set = make_set(values, m1, m2);
   KsvdTrace trace;

@@ -85,7 +85,7 @@ TEST(SingularBases, OrthonormalOnRankOneMatrices) {
   expect_exact_bases(MatrixXd::Zero(16, 16) + a.head(16) * a.head(16).transpose());
 }
 
-TEST(SingularBases, FullRankMatricesKeepTheirFactorisation) {
+TEST(SingularBases, FullRankMatricesFactoriseExactly) {
   MatrixXd y(32, 32);
   for (int r = 0; r < 32; ++r)
     for (int c = 0; c < 32; ++c) y(r, c) = std::sin(1.7 * r + 0.31 * c * c) + (r == c ? 3.0 : 0.0);

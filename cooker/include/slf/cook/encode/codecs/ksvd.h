@@ -8,8 +8,8 @@
 // 1993 (OMP).
 //
 // Each HRDF y (m = m1*m2 values) is approximated as D x with D an m x K dictionary of
-// unit-norm atoms and x at most t non-zeros. Training alternates, until an iteration after the
-// tenth lowers the error by less than 1e-3 of it (at most ksvd_iterations rounds):
+// unit-norm atoms and x at most t non-zeros. Training alternates, until an iteration (the tenth
+// or later) lowers the error by less than 1e-3 of it (at most ksvd_iterations rounds):
 //   1. sparse coding: OMP gives each training HRDF a t-sparse code in the current D;
 //   2. atom swap (a monotone form of Aharon et al.'s atom replacement): the atom carrying the
 //      least coefficient energy is tentatively replaced by the principal direction of the
@@ -57,8 +57,9 @@ struct KsvdTrace {
   // Training stopped because an iteration (the tenth or later) lowered the error by less than
   // 1e-3 of it, or the error reached zero (else it ran ksvd_iterations).
   bool converged = false;
-  // What plain OMP (the encoding) gives the cluster with each iteration's dictionary, and the
-  // iteration whose dictionary is returned: the one OMP encodes best (0: the initial one).
+  // What plain OMP (the encoding) gives the cluster with each iteration's dictionary (entry j is
+  // iteration j + 1's), and the iteration whose dictionary is returned: the one OMP encodes best
+  // (0: the initial dictionary, whose error has no entry here).
   std::vector<double> encoding_error_per_iteration;
   std::uint32_t best_iteration = 0;
 };
