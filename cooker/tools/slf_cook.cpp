@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "slf/core/version.h"
 #include "slf/tool/stage_progress.h"
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
   int resolution = 0, spp = 0, lod_levels = 0, threads = 0;
   std::uint64_t seed = 0;
   std::size_t memory_budget_mb = 0;
-  bool quiet = false, chroma = false, no_gltf = false, no_cluster_means = false;
+  bool quiet = false, chroma = false, no_gltf = false, no_cluster_means = false, require_target = false;
   app.add_option("scene", scene, "Scene (.gltf or .glb)")->required();
   app.add_option("-o,--output", out, "Output folder: <scene>.slf and <scene>.gltf (or .glb)");
   app.add_option("--config", config, "JSON config (docs/cook.md); flags override it");
@@ -133,6 +134,8 @@ int main(int argc, char** argv) {
                                      "Target mode: search CEOB's epsilon (the others' t) for an RGB Eq. 5 PSNR of at least DB per object");
   app.add_option("--budget", budget, "Target mode: search epsilon (or t) for at most BYTES per object's encoding")
       ->excludes(target_flag);
+  app.add_flag("--require-target", require_target,
+               "Target mode: exit 5 when an object misses its target (the closest trial is still written)");
   app.add_option("--train-fraction", train_fraction, "CEOB: fraction of each cluster its exemplars train on, (0, 1]");
   app.add_option("--angular", angular, "HRDF resolution m1xm2 (default 32x16)");
   app.add_option("--resolution", resolution, "Texels per side of each object's grid");
@@ -267,6 +270,19 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         return fail(ExitCode::io, e.what());
       }
+    }
+    // A build that must meet its targets fails here, after writing everything: the closest trial
+    // is there to look at, and a build system that sees the failure cooks again next time.
+    if (require_target) {
+      std::vector<std::string> missed;
+      for (const CookObjectReport& o : report.objects)
+        for (const CookObjectReport::Encoding& e : o.encodings)
+          if (e.target && !e.target->met) missed.push_back(fmt::format("'{}' ({})", o.name, method_name(e.method)));
+      if (!missed.empty())
+        return fail(ExitCode::target_not_met,
+                    fmt::format("{}: --require-target: {} of the cook's encodings missed the target: {} (the outputs "
+                                "hold the closest trials)",
+                                scene, missed.size(), fmt::join(missed, ", ")));
     }
     return 0;
   } catch (const Cancelled&) {

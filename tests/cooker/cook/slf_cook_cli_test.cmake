@@ -40,6 +40,24 @@ if(NOT dep MATCHES "BoxTextured.slf:" OR NOT dep MATCHES "BoxTextured0.bin" OR N
   message(FATAL_ERROR "the depfile lacks the scene's files: ${dep}")
 endif()
 
+# The target mode: a target no trial meets warns and exits 0; with --require-target it exits 5,
+# naming the object, after writing the closest trial; a met target exits 0 either way.
+expect_cli(0 "target PSNR 150 dB not reached" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/t" ${common}
+           --cache "${WORK_DIR}/cache" --target-psnr 150)
+file(REMOVE_RECURSE "${WORK_DIR}/t")
+expect_cli(5 "slf-cook: error: [^\n]*BoxTextured.gltf: --require-target: 1 of the cook's encodings missed the target: 'Mesh' \\(ceob\\)"
+           COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/t" ${common} --cache "${WORK_DIR}/cache" --target-psnr 150
+           --require-target --report "${WORK_DIR}/t.json")
+if(NOT EXISTS "${WORK_DIR}/t/BoxTextured.slf" OR NOT EXISTS "${WORK_DIR}/t.json")
+  message(FATAL_ERROR "--require-target did not write the closest trial and the report before failing")
+endif()
+file(READ "${WORK_DIR}/t.json" report)
+if(NOT report MATCHES "\"met\": false")
+  message(FATAL_ERROR "the report of a missed target does not say so: ${report}")
+endif()
+expect_cli(0 "wrote" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/t" ${common} --cache "${WORK_DIR}/cache"
+           --target-psnr 1 --require-target)
+
 # A config with flags on top; per-object overrides; every bad key named with its file.
 file(WRITE "${WORK_DIR}/cook.json" "{\"clusters\": 2, \"sparsity\": [6, 3, 3], \"objects\": {\"Mesh\": {\"clusters\": 3}}}")
 expect_cli(0 "Mesh +[0-9]+ ceob +3 " COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/e" --config "${WORK_DIR}/cook.json"

@@ -17,6 +17,7 @@ enum class ExitCode : int {
   invalid_arguments = 2, // a flag or config value is bad (the flag or key is named)
   io = 3,                // a file could not be read or written
   internal = 4,          // a bug: please report it
+  target_not_met = 5,    // slf-cook --require-target: everything was written, but a target was not met
   cancelled = 130,       // Ctrl-C or SIGTERM; nothing was written
 };
 
