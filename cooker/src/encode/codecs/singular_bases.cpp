@@ -15,12 +15,15 @@ bool orthonormal(const MatrixXd& q) {
   return q.allFinite() && ((q.transpose() * q) - MatrixXd::Identity(q.cols(), q.cols())).cwiseAbs().maxCoeff() < 1e-9;
 }
 
-// Whether P diag(sigma) W^T reproduces y to near machine precision (relative to ||y||).
+// Whether P diag(sigma) W^T reproduces y to near machine precision (relative to ||y||). y may
+// be rectangular (an HRDF is m1 x m2): sigma has min(rows, cols) values, and only that many
+// columns of P and W take part.
 template <class Sigma>
 bool reconstructs(const MatrixXd& y, const MatrixXd& p, const Sigma& sigma, const MatrixXd& w) {
-  if (!sigma.allFinite()) return false;
+  const Eigen::Index r = sigma.size();
+  if (!sigma.allFinite() || p.rows() != y.rows() || w.rows() != y.cols() || p.cols() < r || w.cols() < r) return false;
   const double scale = y.norm();
-  return (p * sigma.asDiagonal() * w.transpose() - y).norm() <= 1e-10 * scale;
+  return (p.leftCols(r) * sigma.asDiagonal() * w.leftCols(r).transpose() - y).norm() <= 1e-10 * scale;
 }
 
 } // namespace

@@ -85,6 +85,31 @@ TEST(SingularBases, OrthonormalOnRankOneMatrices) {
   expect_exact_bases(MatrixXd::Zero(16, 16) + a.head(16) * a.head(16).transpose());
 }
 
+// An HRDF is m1 x m2 (32 x 16): CEOB's exemplars start as its full singular bases. A
+// reconstruction check that assumed a square matrix multiplied 32 columns by 16 singular
+// values (an Eigen assertion in the sanitizer build, out-of-bounds reads without it).
+TEST(SingularBases, RectangularMatricesGetFullBases) {
+  MatrixXd y(32, 16);
+  for (int r = 0; r < 32; ++r)
+    for (int c = 0; c < 16; ++c) y(r, c) = std::exp(-0.01 * (r - 12) * (r - 12) - 0.05 * (c - 5) * (c - 5)) + 0.01 * std::sin(r * c);
+  const auto [p, w] = singular_bases(y);
+  ASSERT_EQ(p.rows(), 32);
+  ASSERT_EQ(p.cols(), 32);
+  ASSERT_EQ(w.rows(), 16);
+  ASSERT_EQ(w.cols(), 16);
+  EXPECT_LT(orthogonality_defect(p), 1e-9);
+  EXPECT_LT(orthogonality_defect(w), 1e-9);
+  // P^T Y W is zero off its diagonal (32 x 16).
+  MatrixXd s = p.transpose() * y * w;
+  for (int i = 0; i < 16; ++i) s(i, i) = 0.0;
+  EXPECT_LT(s.norm(), 1e-10 * y.norm());
+  // A rank-1 rectangular matrix, where the divide-and-conquer vectors fail most often.
+  const Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(32, 0.1, 1.0), b = Eigen::VectorXd::LinSpaced(16, 1.0, 0.2);
+  const auto [p1, w1] = singular_bases(a * b.transpose());
+  EXPECT_LT(orthogonality_defect(p1), 1e-9);
+  EXPECT_LT(orthogonality_defect(w1), 1e-9);
+}
+
 TEST(SingularBases, FullRankMatricesFactoriseExactly) {
   MatrixXd y(32, 32);
   for (int r = 0; r < 32; ++r)

@@ -10,10 +10,12 @@
 
 namespace slf::cook {
 
-// (P, W) with Y = P Sigma W^T, both orthogonal to near machine precision. Eigen 3.4.0's
-// divide-and-conquer SVD (Debian 12's) is tried first, for speed, and its result is kept only
-// where it is finite, orthonormal and reconstructs Y; otherwise two-sided Jacobi, which is
-// orthogonal on every rank, redoes it. Y must be square and finite.
+// (P, W) with Y = P Sigma W^T, both square and orthogonal to near machine precision (P is
+// rows x rows, W cols x cols: the full bases, for the exemplar starts of an m1 x m2 HRDF as for
+// the square Procrustes matrices). Eigen 3.4.0's divide-and-conquer SVD (Debian 12's) is tried
+// first, for speed, and its result is kept only where it is finite, orthonormal and
+// reconstructs Y; otherwise two-sided Jacobi, which is orthogonal on every rank, redoes it. Y
+// must be finite.
 std::pair<Eigen::MatrixXd, Eigen::MatrixXd> singular_bases(const Eigen::MatrixXd& y);
 
 // Y (Y^T Y)^(-1/2) = P W^T from the SVD Y = P Sigma W^T (Eq. 2): the orthogonal matrix closest
