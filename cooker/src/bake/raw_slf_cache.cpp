@@ -8,13 +8,13 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <memory>
 #include <new>
 #include <span>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
 
+#define XXH_STATIC_LINKING_ONLY // XXH3_state_t on the stack (as slf_format.cpp)
 #include <xxhash.h>
 
 #include "slf/cook/write/staged_file.h"
@@ -210,17 +210,16 @@ void store_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key, 
   const std::filesystem::path target = raw_slf_cache_path(dir, key);
   try {
     write_file_atomically(target, [&](const std::filesystem::path& temporary) {
-      std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), XXH3_freeState);
-      if (!state) throw std::bad_alloc();
-      XXH3_64bits_reset(state.get());
+      XXH3_state_t state;
+      XXH3_64bits_reset(&state);
       std::ofstream file(temporary, std::ios::binary);
       const auto write = [&](const void* data, std::size_t bytes) {
-        XXH3_64bits_update(state.get(), data, bytes);
+        XXH3_64bits_update(&state, data, bytes);
         file.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
       };
       write(out.data(), out.size());
       for (const HrdfPlane& p : slf.planes) write(p.values.data(), p.values.size() * sizeof(float));
-      const std::uint64_t sum = XXH3_64bits_digest(state.get());
+      const std::uint64_t sum = XXH3_64bits_digest(&state);
       file.write(reinterpret_cast<const char*>(&sum), sizeof sum);
       file.close();
       if (!file) throw std::runtime_error(target.string() + ": cannot write the entry (disk full?)");
@@ -264,21 +263,20 @@ RawSlfCacheLoad load_raw_slf_file(const std::filesystem::path& path) {
   in.resize(kHeaderSize + name_len);
   if (!f.read(reinterpret_cast<char*>(in.data() + kHeaderSize), static_cast<std::streamsize>(name_len)))
     return miss("cannot read the name");
-  std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), XXH3_freeState);
-  if (!state) throw std::bad_alloc();
-  XXH3_64bits_reset(state.get());
-  XXH3_64bits_update(state.get(), in.data(), in.size());
+  XXH3_state_t state;
+  XXH3_64bits_reset(&state);
+  XXH3_64bits_update(&state, in.data(), in.size());
   RawSlf slf = make_raw_slf(static_cast<std::size_t>(n), static_cast<int>(m1), static_cast<int>(m2));
   slf.name.assign(reinterpret_cast<const char*>(in.data() + kHeaderSize), name_len);
   slf.peak = get<float>(in, 32);
   for (HrdfPlane& p : slf.planes) {
     const std::size_t bytes = p.values.size() * sizeof(float);
     if (!f.read(reinterpret_cast<char*>(p.values.data()), static_cast<std::streamsize>(bytes))) return miss("cannot read the data");
-    XXH3_64bits_update(state.get(), p.values.data(), bytes);
+    XXH3_64bits_update(&state, p.values.data(), bytes);
   }
   std::uint64_t sum = 0;
   if (!f.read(reinterpret_cast<char*>(&sum), sizeof sum)) return miss("cannot read the checksum");
-  if (sum != XXH3_64bits_digest(state.get())) return miss("checksum mismatch (corrupt)");
+  if (sum != XXH3_64bits_digest(&state)) return miss("checksum mismatch (corrupt)");
   return {std::move(slf), {}};
 }
 

@@ -41,10 +41,11 @@ using MatrixF = Eigen::MatrixXf;
 using RowMatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Annealing schedule. beta is expressed relative to the mean HRDF energy so the schedule
-// does not depend on the data's units. One sweep of the four updates per beta: up to four
-// sweeps, until the free energy settled to 1e-3, took 1.6x the time on the Figure 4 scene's
-// two objects for 1.4-2.0 dB less once the refinement follows (docs/codecs.md, "Training"),
-// since the refinement does on the whole cluster what the extra sweeps did on its subset.
+// does not depend on the data's units. One sweep of the four updates per beta, then the
+// refinement: on the Figure 4 sphere up to four sweeps per beta (until the free energy settled
+// to 1e-3) followed by the refinement gave 0.56 dB more Y for 2.2x the encode time (a prototype
+// with 8 refinement sweeps: 56.41 dB in 7.85 s, against 55.85 dB in 3.62 s; docs/codecs.md,
+// "Refinement on the whole cluster").
 constexpr double kBetaStart = 0.5;
 constexpr double kBetaGrowth = 2.0;
 constexpr int kMaxLevels = 48;
@@ -255,11 +256,12 @@ struct Trainer {
 // kMaxRefineSweeps.
 //
 // Why: pairs annealed on half of a cluster fit the other half markedly worse (training on all
-// of the Figure 4 sphere's clusters instead of half gains 2.5 dB of Y, at 1.6x the time); the
-// refinement gets most of that back for the cost of a few encodings of the cluster, because
-// with binary memberships a pair's update reads only its own HRDFs (docs/codecs.md,
-// "Refinement on the whole cluster"). The assignment runs on threads over the HRDFs and each pair's update on its
-// own thread, every sum in HRDF order: the same bits on any number of threads.
+// of the Figure 4 sphere's clusters instead of half gains 2.5 dB of Y, at 1.6x the time). With
+// binary memberships a pair's update reads only its own HRDFs, so the refinement is cheap; with
+// one sweep per beta it took the sphere's Y from 54.58 to 55.85 dB while its encode fell from
+// 6.08 to 3.62 s (docs/codecs.md, "Refinement on the whole cluster"). The assignment runs on
+// threads over the HRDFs and each pair's update on its own thread, every sum in HRDF order: the
+// same bits on any number of threads.
 void refine(std::vector<Exemplar>& ex, const HrdfSet& cluster, std::span<const float> mu, std::uint32_t t,
             CeobTrace& out) {
   const int m1 = cluster.m1, m2 = cluster.m2;
@@ -270,7 +272,8 @@ void refine(std::vector<Exemplar>& ex, const HrdfSet& cluster, std::span<const f
   };
   std::vector<SparseS> fit(n); // each HRDF's projection on its pair, t-sparse
   std::vector<std::size_t> pair(n);
-  std::vector<double> error(n);
+  std::vector<double> error(n), norm2(n); // norm2: ||H_i - mu||^2, fixed
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { norm2[i] = centred(i).cast<double>().squaredNorm(); });
   // The S update, and with `reassign` the assignment (every pair tried; else only the HRDF's
   // own, which is exact for S at a fixed assignment and costs 1/k); returns E.
   const auto assign = [&](bool reassign) {
@@ -278,11 +281,10 @@ void refine(std::vector<Exemplar>& ex, const HrdfSet& cluster, std::span<const f
       SparseS candidate;
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         const MatrixF h = centred(i);
-        const double norm2 = h.cast<double>().squaredNorm();
         error[i] = std::numeric_limits<double>::infinity();
         for (std::size_t a = reassign ? 0 : pair[i]; a < (reassign ? k : pair[i] + 1); ++a) {
           sparsify(MatrixF(ex[a].uf.transpose() * h * ex[a].vf), t, candidate);
-          const double e = std::max(0.0, norm2 - candidate.kept_energy); // Parseval, as update_s
+          const double e = std::max(0.0, norm2[i] - candidate.kept_energy); // Parseval, as update_s
           if (e < error[i]) { // ties: the lower pair
             error[i] = e;
             pair[i] = a;

@@ -61,10 +61,8 @@ constexpr double kCorrelationFloor = 1e-24;
 constexpr int kMaxPowerSteps = 12;
 constexpr double kPowerTolerance = 1e-10;
 // Training stops once an iteration lowers the cluster's error by less than this fraction of it
-// (else after ksvd_iterations), but not before kMinIterations: on smooth data the error can
-// level off for a few early iterations and fall again, and a stop there lost 0.85 dB on the
-// baked rough (alpha 0.5) Figure 4 sphere against the 10 fixed iterations this replaces.
-// Measured on the baked alpha 0.05 sphere (900 HRDFs, tau 8, 64 atoms, t = 16, Y): 25-45
+// (else after ksvd_iterations), but not before kMinIterations, the fixed count this replaced: no
+// cluster trains less than it did. Measured on the baked alpha 0.05 sphere (900 HRDFs, tau 8, 64 atoms, t = 16, Y): 25-45
 // iterations on its large clusters, within about 0.1 dB of 300 iterations (docs/codecs.md,
 // "K-SVD").
 constexpr double kConvergedDecrease = 1e-3;
@@ -204,50 +202,57 @@ MatrixXd initial_dictionary(const MatrixXd& y, Index atoms, Rng& rng) {
   return d;
 }
 
-// Step 1 of Fig. 2: a new code per HRDF, kept only if strictly better (see the top comment).
-void sparse_coding(const TrainingData& data, TrainingState& s, Index t) {
-  const MatrixXd gram = s.d.transpose() * s.d;
-  const MatrixXd alpha0 = s.d.transpose() * data.y;
-  const auto gram_column = [&gram](Index k, Eigen::Ref<VectorXd> out) { out = gram.col(k); };
+// Plain OMP codes of every training HRDF in dictionary d, as omp_encode codes them (without the
+// training's refits and previous codes): what the encoding would give with d, and the first
+// candidate of sparse coding in d.
+struct OmpFit {
+  MatrixXd gram, alpha0; // D^T D and D^T Y, which the refits reuse
+  std::vector<SparseCode> codes;
+  std::vector<double> errors; // ||y_i - D x_i||^2
+  double error = 0.0;         // their sum, in index order
+};
+
+OmpFit omp_fit(const TrainingData& data, const MatrixXd& d, Index t) {
+  OmpFit out;
+  out.gram = d.transpose() * d;
+  out.alpha0 = d.transpose() * data.y;
+  const auto gram_column = [&out](Index k, Eigen::Ref<VectorXd> col) { col = out.gram.col(k); };
+  const std::size_t n = static_cast<std::size_t>(data.y.cols());
+  out.codes.resize(n);
+  out.errors.resize(n);
   for (Index i = 0; i < data.y.cols(); ++i) {
     const std::size_t iu = static_cast<std::size_t>(i);
-    const VectorXd a0 = alpha0.col(i);
+    const VectorXd a0 = out.alpha0.col(i);
+    out.codes[iu] = omp(a0, data.energy[iu], t, gram_column);
+    out.errors[iu] = residual_of(d, data.y.col(i), out.codes[iu]).squaredNorm();
+    out.error += out.errors[iu];
+  }
+  return out;
+}
+
+// Step 1 of Fig. 2: a new code per HRDF, kept only if strictly better (see the top comment):
+// the least-squares refit on its previous support, then the OMP code of `fit`, which is
+// omp_fit(data, s.d, t).
+void sparse_coding(const TrainingData& data, TrainingState& s, const OmpFit& fit) {
+  for (Index i = 0; i < data.y.cols(); ++i) {
+    const std::size_t iu = static_cast<std::size_t>(i);
     const VectorXd yi = data.y.col(i);
-    const auto consider = [&](SparseCode&& candidate) {
+    if (!s.codes[iu].atoms.empty()) {
+      SparseCode candidate = refit(fit.gram, fit.alpha0.col(i), s.codes[iu].atoms);
       VectorXd r = residual_of(s.d, yi, candidate);
-      const double e = r.squaredNorm();
-      if (e < s.error[iu]) {
+      if (const double e = r.squaredNorm(); e < s.error[iu]) {
         s.codes[iu] = std::move(candidate);
         s.r.col(i) = r;
         s.error[iu] = e;
       }
-    };
-    if (!s.codes[iu].atoms.empty()) consider(refit(gram, a0, s.codes[iu].atoms));
-    consider(omp(a0, data.energy[iu], t, gram_column));
+    }
+    if (fit.errors[iu] < s.error[iu]) {
+      s.codes[iu] = fit.codes[iu];
+      s.r.col(i) = residual_of(s.d, yi, fit.codes[iu]);
+      s.error[iu] = fit.errors[iu];
+    }
   }
   s.total = total_of(s.error);
-}
-
-// What encoding would give with dictionary d: each training HRDF coded by plain OMP (as
-// omp_encode codes it, without the training's refits and previous codes), the squared errors
-// summed in index order, and how many codes use each atom.
-struct OmpFit {
-  double error = 0.0;
-  std::vector<std::size_t> uses;
-};
-
-OmpFit omp_fit(const TrainingData& data, const MatrixXd& d, Index t) {
-  const MatrixXd gram = d.transpose() * d;
-  const MatrixXd alpha0 = d.transpose() * data.y;
-  const auto gram_column = [&gram](Index k, Eigen::Ref<VectorXd> out) { out = gram.col(k); };
-  OmpFit out;
-  out.uses.assign(static_cast<std::size_t>(d.cols()), 0);
-  for (Index i = 0; i < data.y.cols(); ++i) {
-    const SparseCode code = omp(alpha0.col(i), data.energy[static_cast<std::size_t>(i)], t, gram_column);
-    out.error += residual_of(d, data.y.col(i), code).squaredNorm();
-    for (Index k : code.atoms) ++out.uses[static_cast<std::size_t>(k)];
-  }
-  return out;
 }
 
 // The unit vector u maximising sum_i (u^T r_i)^2, the top left singular vector of R, by the
@@ -302,7 +307,7 @@ bool try_atom_swap(const TrainingData& data, TrainingState& s, Index t) {
     trial.error[i] = trial.r.col(static_cast<Index>(i)).squaredNorm();
     trial.codes[i] = std::move(code);
   }
-  sparse_coding(data, trial, t);
+  sparse_coding(data, trial, omp_fit(data, trial.d, t));
   if (!(trial.total < s.total)) return false;
   s = std::move(trial);
   return true;
@@ -478,20 +483,24 @@ TrainedDictionary train_ksvd(const HrdfSet& cluster, const CodecParams& params, 
   // OMP would choose: on the baked rough (alpha 0.5) Figure 4 sphere, 100 iterations encoded
   // 0.85 dB worse than 10. So every iteration's dictionary is measured as the encoding will use
   // it, and the best one is kept (the initial one included).
-  OmpFit best = omp_fit(data, s.d, t);
+  // The OMP fit of the dictionary an iteration ends with is also the next sparse coding's.
+  OmpFit fit = omp_fit(data, s.d, t);
+  double best_error = fit.error;
   MatrixXd best_d = s.d;
+  std::vector<SparseCode> best_codes = fit.codes;
   for (std::uint32_t iteration = 0; iteration < params.ksvd_iterations; ++iteration) {
     const double before = s.total;
-    sparse_coding(data, s, t);
+    sparse_coding(data, s, fit);
     if (try_atom_swap(data, s, t)) ++local.swapped_atoms;
     local.replaced_atoms += replace_unused_atoms(data, s, rng);
     dictionary_update(s);
     local.error_per_iteration.push_back(s.total);
-    OmpFit fit = omp_fit(data, s.d, t);
+    fit = omp_fit(data, s.d, t);
     local.encoding_error_per_iteration.push_back(fit.error);
-    if (fit.error < best.error) {
-      best = std::move(fit);
+    if (fit.error < best_error) {
+      best_error = fit.error;
       best_d = s.d;
+      best_codes = fit.codes;
       local.best_iteration = iteration + 1;
     }
     // The training error never grows (above); once it is zero there is nothing left to gain.
@@ -506,7 +515,9 @@ TrainedDictionary train_ksvd(const HrdfSet& cluster, const CodecParams& params, 
   // rest. An atom no code uses can go without changing any code (OMP never selects it), so a
   // cluster of few distinct HRDFs needs few atoms (Codec::train).
   s.d = best_d;
-  const std::vector<std::size_t>& uses = best.uses;
+  std::vector<std::size_t> uses(static_cast<std::size_t>(atoms), 0);
+  for (const SparseCode& c : best_codes)
+    for (Index k : c.atoms) ++uses[static_cast<std::size_t>(k)];
   std::vector<Index> order(static_cast<std::size_t>(atoms));
   std::iota(order.begin(), order.end(), Index{0});
   std::stable_sort(order.begin(), order.end(),

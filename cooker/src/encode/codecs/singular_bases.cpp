@@ -34,7 +34,7 @@ bool reconstructs(const MatrixXd& y, const MatrixXd& p, const Sigma& sigma, cons
 // second singular value (7.12 against Jacobi's 9.55; tests/cooker/encode/codecs/
 // singular_bases_test.cpp keeps that matrix). Jacobi is orthogonal on every rank but twice as
 // slow at 32 x 32 (0.70 against 0.36 ms here), so it only redoes the rare factorisations that
-// fail the checks; the checks cost two small products.
+// fail the checks (a few products of the matrix's size).
 std::pair<MatrixXd, MatrixXd> singular_bases(const MatrixXd& y) {
   {
     const Eigen::BDCSVD<MatrixXd> svd(y, Eigen::ComputeFullU | Eigen::ComputeFullV);
