@@ -21,6 +21,7 @@ target_compile_options(slf_runtime_tests PRIVATE -Wno-conversion)
 
 add_executable(slf_cooker_tests
   cooker/common/random_test.cpp
+  cooker/common/cache_folder_test.cpp
   cooker/cluster/kmeans_test.cpp
   cooker/encode/encode_plane_test.cpp
   cooker/encode/codecs/codec_contract_test.cpp

@@ -94,13 +94,21 @@ void print_report(const CookReport& report) {
              "encode {:.1f}, write {:.1f})\n",
              report.bakes, report.clusterings, report.encodes, report.total_seconds, report.import_seconds,
              report.bake_seconds, report.cluster_seconds, report.encode_seconds, report.write_seconds);
+  if (report.cache_entries > 0 || report.cache_pruned_entries > 0)
+    fmt::print("cache: {} entries, {:.1f} MiB{}\n", report.cache_entries, static_cast<double>(report.cache_bytes) / (1 << 20),
+               report.cache_pruned_entries > 0
+                   ? fmt::format(" (the limit removed {} least recently used, {:.1f} MiB)", report.cache_pruned_entries,
+                                 static_cast<double>(report.cache_pruned_bytes) / (1 << 20))
+                   : std::string());
   for (const auto& p : report.outputs) fmt::print("wrote {}\n", p.string());
 }
 
 ExitCode exit_code(CookErrorKind kind) { return static_cast<ExitCode>(kind); } // the same numbers
 
-// The flag that sets a config key: "lod_levels" -> "--lod-levels", "sparsity[1]" -> "--sparsity[1]".
+// The flag that sets a config key: "lod_levels" -> "--lod-levels", "sparsity[1]" -> "--sparsity[1]",
+// "memory_budget_mb" -> "--memory-budget" (the flags that take MiB say so in their help).
 std::string flag_for(std::string key) {
+  if (key.ends_with("_mb")) key.resize(key.size() - 3);
   std::replace(key.begin(), key.end(), '_', '-');
   return "--" + key;
 }
@@ -119,7 +127,7 @@ int main(int argc, char** argv) {
   std::uint64_t budget = 0;
   int resolution = 0, spp = 0, lod_levels = 0, threads = 0;
   std::uint64_t seed = 0;
-  std::size_t memory_budget_mb = 0;
+  std::size_t memory_budget_mb = 0, cache_limit_mb = 0;
   bool quiet = false, chroma = false, no_gltf = false, no_cluster_means = false, require_target = false;
   app.add_option("scene", scene, "Scene (.gltf or .glb)")->required();
   app.add_option("-o,--output", out, "Output folder: <scene>.slf and <scene>.gltf (or .glb)");
@@ -152,6 +160,9 @@ int main(int argc, char** argv) {
   app.add_option("--memory-budget", memory_budget_mb,
                  "MiB of baked data kept in memory; objects beyond it stream from disk (default 1024; 0: stream every object)");
   app.add_option("--cache", cache, "Cache folder: unchanged bakes and encodings are loaded, not redone");
+  app.add_option("--cache-limit", cache_limit_mb,
+                 "MiB the cache folder may hold: least recently used entries beyond it are removed after the cook "
+                 "(default 0: no limit)");
   app.add_option("--report", report_path, "Write the report as JSON");
   app.add_option("--depfile", depfile, "Write a Make depfile listing every file the cook read");
   app.add_flag("--no-gltf", no_gltf, "Write only the .slf, not the scene referencing it");
@@ -224,6 +235,7 @@ int main(int argc, char** argv) {
     if (given("--threads")) s.threads = threads;
     if (given("--memory-budget")) s.memory_budget_mb = memory_budget_mb;
     if (given("--cache")) s.cache_dir = cache;
+    if (given("--cache-limit")) s.cache_limit_mb = cache_limit_mb;
     if (given("--no-gltf")) s.write_gltf = false;
     if (given("--quiet")) from_config.quiet = quiet;
     if (given("--report")) from_config.report = report_path;
@@ -239,6 +251,10 @@ int main(int argc, char** argv) {
     } catch (const CookError& e) {
       throw CookError(e.kind(), "command line", flag_for(e.where()), e.what_only());
     }
+    if (s.cache_limit_mb > 0 && s.cache_dir.empty())
+      throw CookError(CookErrorKind::invalid_arguments, given("--cache-limit") ? "command line" : s.config_file.string(),
+                      given("--cache-limit") ? "--cache-limit" : "cache_limit_mb",
+                      "a cache limit needs a cache folder (--cache, or \"cache\" in the config)");
   } catch (const CookError& e) {
     return fail(exit_code(e.kind()), e.what());
   }

@@ -37,7 +37,10 @@ Session::Session(SessionOptions options) : options_(std::move(options)) {
   settings_.scene = options_.scene;
   settings_.methods = options_.methods;
   fs::create_directories(options_.work_dir);
-  if (settings_.cache_dir.empty()) settings_.cache_dir = options_.work_dir / "cache";
+  if (settings_.cache_dir.empty()) {
+    settings_.cache_dir = options_.work_dir / "cache";
+    settings_.cache_limit_mb = options_.cache_limit_mb;
+  }
   fingerprint_ = fingerprint(settings_);
   worker_ = std::make_unique<EncodeWorker>(WorkerOptions{options_.work_dir, options_.before_cook, options_.ceob_preview});
   due_ = Clock::now();
@@ -112,7 +115,10 @@ std::optional<ParamIssue> Session::propose(const cook::CookSettings& proposed, C
   s.scene = settings_.scene;
   s.methods = settings_.methods;
   s.output_dir.clear();
-  if (s.cache_dir.empty()) s.cache_dir = settings_.cache_dir;
+  if (s.cache_dir.empty()) {
+    s.cache_dir = settings_.cache_dir;
+    s.cache_limit_mb = settings_.cache_limit_mb;
+  }
   if (auto issue = validate(s)) return issue;
   if (fingerprint(s) == fingerprint_) return std::nullopt;
   undo_.push_back(settings_);

@@ -2,6 +2,7 @@
 // The RawSlf cache: an explicit hash of the bake's inputs (XXH3-128, Collet's xxHash) and a
 // small checksummed file per entry (layout in raw_slf_cache.h).
 #include "slf/cook/bake/raw_slf_cache.h"
+#include "slf/cook/common/cache_folder.h"
 
 #include <array>
 #include <bit>
@@ -230,7 +231,9 @@ void store_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key, 
 }
 
 RawSlfCacheLoad load_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key) {
-  return load_raw_slf_file(raw_slf_cache_path(dir, key));
+  RawSlfCacheLoad load = load_raw_slf_file(raw_slf_cache_path(dir, key));
+  if (load.slf) mark_cache_entry_used(raw_slf_cache_path(dir, key)); // a hit: pruning keeps it longest
+  return load;
 }
 
 RawSlfCacheLoad load_raw_slf_file(const std::filesystem::path& path) {

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <xxhash.h>
 
+#include "slf/cook/common/cache_folder.h"
 #include "slf/cook/write/staged_file.h"
 
 namespace slf::cook::detail {
@@ -70,6 +71,7 @@ std::optional<ObjectClusters> load_clusters(const std::filesystem::path& dir, co
     for (std::uint32_t id : out[p])
       if (id >= clusters) return std::nullopt;
   }
+  mark_cache_entry_used(path);
   return out;
 }
 

@@ -17,6 +17,7 @@
 #include "slf/cook/trace/lights.h"
 #include "slf/cook/encode/codec_registry.h"
 #include "slf/cook/encode/codecs/ceob.h"
+#include "slf/cook/common/cache_folder.h"
 #include "slf/cook/cook/cooked_gltf.h"
 #include "slf/cook/bake/raw_slf_cache.h"
 #include "slf/cook/write/slf_writer.h"
@@ -146,6 +147,7 @@ void check_cook_settings(const CookSettings& s) {
     for (std::size_t j = 0; j < i; ++j)
       if (s.methods[i] == s.methods[j]) bad_setting("method", fmt::format("'{}' is given twice", method_name(s.methods[i])));
   if (s.output_dir.empty()) bad_setting("output", "no output folder given");
+  if (s.cache_limit_mb > 0 && s.cache_dir.empty()) bad_setting("cache_limit_mb", "a cache limit needs a cache folder (\"cache\", --cache)");
   check_cook_values(s);
 }
 
@@ -164,6 +166,7 @@ void check_cook_values(const CookSettings& s) {
   in_range("resolution", s.placement.resolution, kMinPlacementResolution, kMaxPlacementResolution);
   in_range("threads", s.threads, 0, 1024);
   in_range<std::size_t>("memory_budget_mb", s.memory_budget_mb, 0, kMaxMemoryBudgetMb);
+  in_range<std::size_t>("cache_limit_mb", s.cache_limit_mb, 0, kMaxCacheLimitMb);
   for (const auto& [name, o] : s.objects) {
     const std::string at = "objects." + name;
     if (o.resolution) in_range(at + ".resolution", *o.resolution, kMinPlacementResolution, kMaxPlacementResolution);
@@ -194,6 +197,7 @@ public:
 
   CookReport run() {
     const auto start = Clock::now();
+    const fs::file_time_type started = fs::file_time_type::clock::now();
     import_scene();
     place();
     bake();
@@ -201,6 +205,7 @@ public:
     cluster();
     encode();
     write();
+    if (cached_) keep_cache_within_limit(started);
     report_.raw_on_disk = store_.on_disk();
     report_.raw_reads = store_.reads();
     report_.total_seconds = seconds_since(start);
@@ -642,6 +647,28 @@ private:
                                              "anneals those clusters again",
                                              failed, memo_->first_write_failure()));
     report_.encode_seconds = seconds_since(t0);
+  }
+
+  // The cache folder within CookSettings::cache_limit_mb, least recently used entries first out
+  // (cache_folder.h), after the outputs are written: a cook that fails or is cancelled prunes
+  // nothing. Spared: every entry this cook used (all of them written or marked used since it
+  // started, less a margin for file times that lag the clock) and any used in the last hour, so
+  // that a concurrent cook, which marks its entries each time it reads one back, keeps them.
+  void keep_cache_within_limit(fs::file_time_type started) {
+    using namespace std::chrono_literals;
+    const fs::file_time_type spared_since = std::min(started - 2s, fs::file_time_type::clock::now() - 1h);
+    const std::uint64_t limit = s_.cache_limit_mb > 0 ? std::uint64_t{s_.cache_limit_mb} << 20 : UINT64_MAX;
+    const CachePruneReport pruned = prune_cache(s_.cache_dir, limit, spared_since);
+    report_.cache_entries = pruned.entries - pruned.removed_entries;
+    report_.cache_bytes = pruned.bytes_after();
+    report_.cache_pruned_entries = pruned.removed_entries;
+    report_.cache_pruned_bytes = pruned.removed_bytes;
+    for (const std::string& f : pruned.failures) report_.warnings.push_back("cache limit: " + f);
+    if (pruned.bytes_after() > limit)
+      report_.warnings.push_back(fmt::format("the cache folder {} holds {:.1f} MiB, over its limit of {} MiB: the rest are "
+                                             "entries this cook or another in the last hour used",
+                                             s_.cache_dir.string(), static_cast<double>(pruned.bytes_after()) / (1 << 20),
+                                             s_.cache_limit_mb));
   }
 
   // Stages every output (the .slf and cooked glTF per method, the glTF's resources once),

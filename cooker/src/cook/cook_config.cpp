@@ -230,6 +230,7 @@ void apply_cook_config(std::string_view json_text, const fs::path& file, CookSet
   if (auto v = r.integer<std::uint64_t>("seed")) s.seed = *v;
   if (auto v = r.integer<int>("threads")) s.threads = *v;
   if (auto v = r.integer<std::size_t>("memory_budget_mb")) s.memory_budget_mb = *v;
+  if (auto v = r.integer<std::size_t>("cache_limit_mb")) s.cache_limit_mb = *v;
   if (auto v = r.path("cache")) s.cache_dir = *v;
   const auto output = r.path("output");
   const auto report = r.path("report");

@@ -41,7 +41,11 @@ std::string cook_report_json(const CookReport& report) {
                {"raw_reads", report.raw_reads},
                {"ceob_anneals", report.ceob_anneals},
                {"ceob_anneal_hits", report.ceob_anneal_hits},
-               {"ceob_anneal_disk_hits", report.ceob_anneal_disk_hits}};
+               {"ceob_anneal_disk_hits", report.ceob_anneal_disk_hits},
+               {"cache_entries", report.cache_entries},
+               {"cache_bytes", report.cache_bytes},
+               {"cache_pruned_entries", report.cache_pruned_entries},
+               {"cache_pruned_bytes", report.cache_pruned_bytes}};
   j["warnings"] = report.warnings;
   j["outputs"] = json::array();
   for (const auto& p : report.outputs) j["outputs"].push_back(p.string());

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <xxhash.h>
 
+#include "slf/cook/common/cache_folder.h"
 #include "slf/cook/write/slf_writer.h"
 #include "slf/format/slf_format.h"
 #include "slf/format/slf_reader.h"
@@ -56,6 +57,7 @@ std::optional<SlfObject> load_encoding(const std::filesystem::path& dir, const R
   if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
   Result<SlfAsset> asset = load_asset(path);
   if (!asset || asset.value().objects.size() != 1 || asset.value().objects[0].name != name) return std::nullopt;
+  mark_cache_entry_used(path);
   return std::move(asset.value().objects[0]);
 }
 

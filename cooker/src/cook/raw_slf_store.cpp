@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "raw_slf_store.h"
 
+#include "slf/cook/common/cache_folder.h"
+
 #include <random>
 #include <stdexcept>
 #include <system_error>
@@ -69,6 +71,8 @@ std::shared_ptr<const RawSlf> RawSlfStore::get(std::size_t object) const {
   if (!load.slf)
     throw std::runtime_error(fmt::format("reading the object's baked data back failed: {} (changed or deleted during the cook?)",
                                          load.miss_reason));
+  // A cache entry read back is in use: pruning by a concurrent cook spares recently used entries.
+  if (e.file.parent_path() != spill_dir_) mark_cache_entry_used(e.file);
   ++reads_;
   return std::make_shared<const RawSlf>(std::move(*load.slf));
 }

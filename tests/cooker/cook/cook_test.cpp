@@ -8,6 +8,7 @@
 #include "slf/cook/encode/codecs/ceob.h"
 
 #include <algorithm>
+#include <chrono>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -669,6 +670,90 @@ TEST_F(CookTest, CeobAnnealingPersistsInTheCacheForLaterCooks) {
   const CookReport rc = cook_scene(c);
   EXPECT_EQ(rc.ceob_anneals, ra.ceob_anneals);
   EXPECT_EQ(bytes_of(dir_ / "b" / "scene.slf"), bytes_of(dir_ / "c" / "scene.slf"));
+}
+
+TEST_F(CookTest, ACacheLimitRemovesTheLeastRecentlyUsedEntriesButNeverThisCooksOwn) {
+  const fs::path scene = write_scene(dir_ / "in");
+  CookSettings s = small_settings(scene, dir_ / "out");
+  s.methods = {Method::cpca};
+  s.cache_dir = dir_ / "cache";
+  const CookReport first = cook_scene(s); // no limit: nothing removed, the size reported
+  EXPECT_EQ(first.cache_pruned_entries, 0u);
+  EXPECT_GT(first.cache_entries, 0u);
+  EXPECT_GT(first.cache_bytes, 0u);
+
+  // Entries of other scenes, last used long ago, and a file of the user's: 2 MiB in all.
+  const auto aged = [&](const std::string& name, std::size_t bytes, std::chrono::hours age) {
+    const fs::path p = s.cache_dir / name;
+    std::ofstream(p, std::ios::binary) << std::string(bytes, 'x');
+    fs::last_write_time(p, fs::file_time_type::clock::now() - age);
+    return p;
+  };
+  const fs::path stale_raw = aged("00000000000000000000000000000001.rawslf", 1 << 20, std::chrono::hours(240));
+  const fs::path stale_enc = aged("00000000000000000000000000000002.enc.slf", 1 << 20, std::chrono::hours(120));
+  const fs::path mine = aged("keep-me.txt", 3 << 20, std::chrono::hours(500));
+  // This cook's own entries are older than an hour too; the two stale ones, older still, go first
+  // and are enough to get under the limit.
+  for (const auto& e : fs::directory_iterator(s.cache_dir))
+    if (e.path() != stale_raw && e.path() != stale_enc && e.path() != mine)
+      fs::last_write_time(e.path(), fs::file_time_type::clock::now() - std::chrono::hours(48));
+
+  s.cache_limit_mb = 1;
+  const CookReport second = cook_scene(s);
+  EXPECT_EQ(second.bakes, 0u);
+  EXPECT_EQ(second.encodes, 0u);
+  EXPECT_EQ(second.cache_pruned_entries, 2u);
+  EXPECT_EQ(second.cache_pruned_bytes, 2u << 20);
+  EXPECT_EQ(second.cache_entries, first.cache_entries);
+  EXPECT_EQ(second.cache_bytes, first.cache_bytes);
+  EXPECT_FALSE(fs::exists(stale_raw));
+  EXPECT_FALSE(fs::exists(stale_enc));
+  EXPECT_TRUE(fs::exists(mine));
+  const json j = json::parse(cook_report_json(second));
+  EXPECT_EQ(j["work"]["cache_pruned_entries"], 2);
+  EXPECT_EQ(j["work"]["cache_bytes"], first.cache_bytes);
+
+  // Over the limit with what no cook may lose: the entries this cook used (its encodings and
+  // RawSlfs; not its clusters, which a cook that hits every encoding does not read) and one
+  // another cook used minutes ago (perhaps still running). The rest goes, and the report says
+  // the folder is still over its limit.
+  const auto count = [&](const std::string& suffix) {
+    std::size_t n = 0;
+    for (const auto& e : fs::directory_iterator(s.cache_dir)) n += e.path().string().ends_with(suffix);
+    return n;
+  };
+  const std::size_t encodings = count(".enc.slf"), raws = count(".rawslf"), clusters = count(".clusters");
+  ASSERT_GT(clusters, 0u);
+  for (const auto& e : fs::directory_iterator(s.cache_dir))
+    if (e.path() != mine) fs::last_write_time(e.path(), fs::file_time_type::clock::now() - std::chrono::hours(48));
+  const fs::path bulky = aged("00000000000000000000000000000003.rawslf", 2 << 20, std::chrono::hours(0));
+  const CookReport third = cook_scene(s);
+  EXPECT_TRUE(fs::exists(bulky));
+  EXPECT_EQ(third.cache_pruned_entries, clusters);
+  EXPECT_EQ(count(".enc.slf"), encodings);
+  EXPECT_EQ(count(".rawslf"), raws + 1);
+  EXPECT_EQ(count(".clusters"), 0u);
+  ASSERT_FALSE(third.warnings.empty());
+  EXPECT_NE(third.warnings.back().find("over its limit of 1 MiB"), std::string::npos) << third.warnings.back();
+  const CookReport again = cook_scene(s);
+  EXPECT_EQ(again.encodes, 0u); // nothing this cook used was removed
+}
+
+TEST(CookSettingsCheck, ACacheLimitNeedsACacheFolder) {
+  CookSettings s;
+  s.scene = "scene.gltf";
+  s.output_dir = "out";
+  s.methods = {Method::sh};
+  s.cache_limit_mb = 64;
+  try {
+    check_cook_settings(s);
+    FAIL() << "accepted a cache limit without a cache folder";
+  } catch (const CookError& e) {
+    EXPECT_EQ(e.where(), "cache_limit_mb");
+    EXPECT_NE(std::string(e.what()).find("needs a cache folder"), std::string::npos) << e.what();
+  }
+  s.cache_dir = "cache";
+  EXPECT_NO_THROW(check_cook_settings(s));
 }
 
 TEST(CookDepfile, EscapesLikeMake) {

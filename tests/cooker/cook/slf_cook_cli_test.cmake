@@ -58,6 +58,13 @@ endif()
 expect_cli(0 "wrote" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/t" ${common} --cache "${WORK_DIR}/cache"
            --target-psnr 1 --require-target)
 
+# A cache limit: the cook reports the folder's size after keeping it within the limit; without a
+# cache folder the limit is refused.
+expect_cli(0 "cache: [0-9]+ entries, [0-9.]+ MiB" COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/t" ${common}
+           --cache "${WORK_DIR}/cache" --cache-limit 4096)
+expect_cli(2 "^slf-cook: error: command line: --cache-limit: a cache limit needs a cache folder" COMMAND "${SLF_COOK}"
+           "${scene}" -o "${WORK_DIR}/t" ${common} --cache-limit 64)
+
 # A config with flags on top; per-object overrides; every bad key named with its file.
 file(WRITE "${WORK_DIR}/cook.json" "{\"clusters\": 2, \"sparsity\": [6, 3, 3], \"objects\": {\"Mesh\": {\"clusters\": 3}}}")
 expect_cli(0 "Mesh +[0-9]+ ceob +3 " COMMAND "${SLF_COOK}" "${scene}" -o "${WORK_DIR}/e" --config "${WORK_DIR}/cook.json"

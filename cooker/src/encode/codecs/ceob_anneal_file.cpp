@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "slf/cook/common/cache_folder.h"
 #include "slf/cook/write/staged_file.h"
 #include "slf/format/slf_format.h"
 
@@ -92,6 +93,7 @@ std::optional<AnnealedPairs> load_annealed(const std::filesystem::path& dir, XXH
   out.trace.refine_before = get<double>(in, kRefineBefore);
   out.trace.refine_after = get<double>(in, kRefineAfter);
   out.trace.refine_converged = (flags & kRefineConverged) != 0;
+  mark_cache_entry_used(path);
   return out;
 }
 

@@ -63,6 +63,9 @@ struct SessionOptions {
   std::size_t max_log = 256;       // oldest entries (and their folders) go beyond it
   std::function<void(std::uint64_t, Method)> before_cook; // WorkerOptions::before_cook
   bool ceob_preview = true;        // WorkerOptions::ceob_preview
+  // MiB the editor's own cache (work_dir/cache, where settings name none) keeps: every setting
+  // tried leaves entries there, so the least recently used go beyond it (CookSettings::cache_limit_mb).
+  std::size_t cache_limit_mb = 4096;
 };
 
 class Session {

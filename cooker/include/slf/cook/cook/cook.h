@@ -30,6 +30,7 @@ namespace slf::cook {
 // Ranges of the cook's parameters, shared by the flags, the JSON config and cook_scene.
 inline constexpr std::size_t kMaxClusters = 65535;
 inline constexpr std::size_t kMaxMemoryBudgetMb = std::size_t{1} << 24; // 16 TiB
+inline constexpr std::size_t kMaxCacheLimitMb = std::size_t{1} << 30;   // 1 EiB: any real disk
 inline constexpr std::uint32_t kMaxExemplars = 65535;
 inline constexpr std::uint32_t kMaxSparsity = 65536;
 inline constexpr int kMaxAngular = 256;
@@ -100,6 +101,10 @@ struct CookSettings {
   // each stage, so that a cook needs about this plus its largest object (docs/cook.md, "Memory").
   // 0 streams every object. Like threads, a machine setting: not written into configs.
   std::size_t memory_budget_mb = 1024;
+  // With a cache: MiB the cache folder may hold after the cook; the least recently used entries
+  // beyond it are removed (common/cache_folder.h), never this cook's or one used in the last
+  // hour (a concurrent cook's). 0: no limit. A machine setting, like memory_budget_mb.
+  std::size_t cache_limit_mb = 0;
   bool write_gltf = true; // also write the scene referencing the asset (docs/cook.md)
 };
 
@@ -169,6 +174,9 @@ struct CookReport {
   // CEOB clusters annealed, and those whose annealing came from memory or the cache instead
   // (of which from the cache folder: ceob.h, CeobMemoUse).
   std::size_t ceob_anneals = 0, ceob_anneal_hits = 0, ceob_anneal_disk_hits = 0;
+  // With a cache: its entries and bytes after the cook, and those the limit removed
+  // (CookSettings::cache_limit_mb).
+  std::uint64_t cache_entries = 0, cache_bytes = 0, cache_pruned_entries = 0, cache_pruned_bytes = 0;
   double import_seconds = 0.0, place_seconds = 0.0, bake_seconds = 0.0, cluster_seconds = 0.0,
          encode_seconds = 0.0, write_seconds = 0.0, total_seconds = 0.0;
 };
