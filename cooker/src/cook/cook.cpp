@@ -92,11 +92,14 @@ ObjectSettings object_settings(const CookSettings& s, const std::string& name) {
 ObjectEncodeParams encode_params(const CookSettings& s, const ObjectSettings& o, Method method, std::size_t n) {
   ObjectEncodeParams p;
   p.method = method;
-  // A RawSlf with fewer HRDFs than tau cannot be clustered into tau groups: such small objects
-  // get as many clusters as they have HRDFs (the cook warns).
-  p.clusters = std::min(o.clusters, n);
-  p.options = {.seed = s.seed, .threads = s.threads, .round_to_fp16 = true};
   const Codec& codec = codec_for(method);
+  // A RawSlf with fewer HRDFs than tau cannot be clustered into tau groups: such small objects
+  // get as many clusters as they have HRDFs (the cook warns). A codec that does not cluster (SH)
+  // encodes each plane as one cluster whatever tau is, so its parameters (the file's record, the
+  // encoding cache's key) say 1: a change of tau leaves its encoding and its cache entry as they
+  // are (the editor re-encoded SH on every change of tau).
+  p.clusters = codec.uses_clusters() ? std::min(o.clusters, n) : 1;
+  p.options = {.seed = s.seed, .threads = s.threads, .round_to_fp16 = true};
   for (int plane = 0; plane < 3; ++plane) {
     CodecParams& c = p.planes[plane].codec;
     c = codec.resolve({.t = o.sparsity ? std::optional((*o.sparsity)[plane]) : std::nullopt,

@@ -229,6 +229,18 @@ TEST_F(CookTest, CachesSkipExactlyTheWorkWhoseInputsDidNotChange) {
   CookSettings tau = s; // tau: re-cluster
   tau.clusters = 2;
   EXPECT_EQ(cook_scene(tau).clusterings, 2u);
+  // SH does not cluster: a change of tau neither clusters nor re-encodes it, and its record says
+  // one cluster.
+  CookSettings sh = s;
+  sh.methods = {Method::sh, Method::cpca};
+  const CookReport sh_first = cook_scene(sh);
+  EXPECT_EQ(sh_first.objects[0].encodings[0].clusters, 1u);
+  sh.clusters = 2;
+  const CookReport sh_tau = cook_scene(sh);
+  EXPECT_TRUE(sh_tau.objects[0].encodings[0].cache_hit);
+  EXPECT_TRUE(sh_tau.objects[1].encodings[0].cache_hit);
+  EXPECT_EQ(sh_tau.encodes, 2u); // CPCA's, one per object
+  EXPECT_EQ(sh_tau.clusterings, 0u); // the clusters at tau = 2 are in the cache from the cook above
   // A damaged clustering entry is a miss, never an error or wrong clusters.
   for (const auto& e : fs::directory_iterator(dir_ / "cache"))
     if (e.path().extension() == ".clusters") {

@@ -130,7 +130,7 @@ struct CookObjectReport {
   double cluster_seconds = 0.0;
   struct Encoding {
     Method method = Method::ceob;
-    std::size_t clusters = 0;  // tau as used (at most the HRDF count)
+    std::size_t clusters = 0;  // tau as used (at most the HRDF count; 1 for SH, which does not cluster)
     std::array<std::uint32_t, 3> k{}; // k per plane as requested (CPCA: t; K-SVD's default differs per plane)
     // k per plane as stored: at most k, fewer where no cluster needs more (an emitter's
     // near-constant HRDFs need one exemplar; Codec::train). For SH, its t basis functions.
