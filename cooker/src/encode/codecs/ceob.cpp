@@ -4,6 +4,8 @@
 #include "slf/cook/encode/codecs/ceob.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -86,47 +88,93 @@ Matrix random_orthogonal(int size, Rng& rng) {
 
 // Keeps the t largest-magnitude entries of p (ties: lower row-major position first), as S,
 // in `s` (whose storage is reused: training calls this n k times a sweep).
-template <class Mat>
-void sparsify(const Mat& p, std::uint32_t t, SparseS& s) {
+//
+// Selection runs for every projection of training and encoding (a heap over the positions was a
+// quarter of CEOB's encoding time), so it first narrows the entries down to a few candidates
+// that surely hold the t largest, then sorts only those by (magnitude descending, position
+// ascending) and keeps t: the same set and order as selecting over all of them.
+// - The candidates are the entries at least as large as a lower bound on the t-th largest
+//   magnitude. The smallest magnitude at the t positions `s` held before is one: they are t
+//   distinct entries of p, whatever call they came from, and in training they are the same
+//   HRDF's and pair's a sweep earlier, whose support rarely changes, so the bound is tight.
+// - Without such positions, or where the bound leaves too many candidates, a histogram of the
+//   magnitudes' float exponents (a non-negative float's bits order as the float does) finds,
+//   from the top, the exponent bin that holds the t-th largest, and the candidates are the
+//   entries at or above it: t plus part of one bin, a factor of two in magnitude.
+void sparsify(const MatrixF& p, std::uint32_t t, SparseS& s, float guess = 0.0f) {
   const int rows = static_cast<int>(p.rows()), cols = static_cast<int>(p.cols());
   const int count = rows * cols;
   const int keep = std::min<int>(static_cast<int>(t), count);
-  thread_local std::vector<float> magnitude;
-  thread_local std::vector<int> order;
-  magnitude.resize(static_cast<std::size_t>(count));
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) magnitude[static_cast<std::size_t>(r * cols + c)] = static_cast<float>(std::abs(p(r, c)));
-  // The top `keep` under (magnitude descending, position ascending), by one scan with a heap
-  // whose root is the weakest kept entry: the same set and order as selecting by the keep-th
-  // largest magnitude and breaking ties by position. Entries are scanned in position order, so
-  // one that only ties the root's magnitude comes later and is weaker: an entry enters exactly
-  // when its magnitude exceeds the root's, one float comparison against a value kept in a
-  // register (this runs n k times per training sweep, and most entries never enter).
-  const auto stronger = [&](int a, int b) {
-    const float ma = magnitude[static_cast<std::size_t>(a)], mb = magnitude[static_cast<std::size_t>(b)];
-    return ma != mb ? ma > mb : a < b;
+  const float* values = p.data(); // column-major
+  const auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v) & 0x7fffffffu; }; // |v|, ordered as |v|
+  // A candidate as one integer that orders as (magnitude descending, row-major position
+  // ascending): sorting these needs no lookups.
+  const auto candidate = [](std::uint32_t magnitude, int pos) {
+    return (std::uint64_t{0x7fffffffu - magnitude} << 32) | static_cast<std::uint32_t>(pos);
   };
-  order.clear();
+  thread_local std::vector<std::uint64_t> chosen;
+  chosen.clear();
   if (keep > 0) {
-    for (int f = 0; f < keep; ++f) order.push_back(f);
-    std::make_heap(order.begin(), order.end(), stronger);
-    float weakest = magnitude[static_cast<std::size_t>(order.front())];
-    const float* m = magnitude.data();
-    for (int f = keep; f < count; ++f) {
-      if (!(m[f] > weakest)) continue;
-      std::pop_heap(order.begin(), order.end(), stronger);
-      order.back() = f;
-      std::push_heap(order.begin(), order.end(), stronger);
-      weakest = m[order.front()];
+    // The entries at or above `floor`, unless there are more than `most`.
+    const auto gather = [&](std::uint32_t floor, std::size_t most) {
+      chosen.clear();
+      for (int c = 0; c < cols; ++c)
+        for (int r = 0; r < rows; ++r)
+          if (const std::uint32_t b = bits(values[c * rows + r]); b >= floor) {
+            if (chosen.size() == most) return false;
+            chosen.push_back(candidate(b, r * cols + c));
+          }
+      return true;
+    };
+    const std::size_t most = 4 * static_cast<std::size_t>(keep);
+    // A guess at the floor (the caller's: what the same HRDF and pair kept before) holds where
+    // at least t entries reach it.
+    bool narrowed = guess > 0.0f && gather(bits(guess), most) && chosen.size() >= static_cast<std::size_t>(keep);
+    if (!narrowed && s.row.size() == static_cast<std::size_t>(keep) && s.col.size() == s.row.size()) {
+      std::uint32_t floor = UINT32_MAX;
+      bool inside = true;
+      for (std::size_t j = 0; j < s.row.size() && inside; ++j) {
+        inside = s.row[j] >= 0 && s.row[j] < rows && s.col[j] >= 0 && s.col[j] < cols;
+        if (inside) floor = std::min(floor, bits(p(s.row[j], s.col[j])));
+      }
+      if (inside) narrowed = gather(floor, most);
     }
+    if (!narrowed) {
+      // Four histograms, filled in turn: increments of one bin back to back would wait on each
+      // other (most entries share a few small exponents).
+      std::array<std::array<std::uint16_t, 256>, 4> bins{};
+      std::uint32_t highest = 0;
+      int f = 0;
+      for (; f + 4 <= count; f += 4)
+        for (int l = 0; l < 4; ++l) {
+          const std::uint32_t b = bits(values[f + l]);
+          highest = std::max(highest, b);
+          ++bins[static_cast<std::size_t>(l)][b >> 23];
+        }
+      for (; f < count; ++f) {
+        const std::uint32_t b = bits(values[f]);
+        highest = std::max(highest, b);
+        ++bins[0][b >> 23];
+      }
+      int bin = static_cast<int>(highest >> 23) + 1, above = 0;
+      while (above < keep) {
+        --bin;
+        for (const auto& h : bins) above += h[static_cast<std::size_t>(bin)];
+      }
+      gather(static_cast<std::uint32_t>(bin) << 23, static_cast<std::size_t>(count));
+    }
+    if (chosen.size() > static_cast<std::size_t>(keep)) {
+      std::nth_element(chosen.begin(), chosen.begin() + keep - 1, chosen.end());
+      chosen.resize(static_cast<std::size_t>(keep));
+    }
+    std::sort(chosen.begin(), chosen.end());
   }
-  std::sort(order.begin(), order.end(), stronger);
   s.row.resize(static_cast<std::size_t>(keep));
   s.col.resize(static_cast<std::size_t>(keep));
   s.value.resize(static_cast<std::size_t>(keep));
   s.kept_energy = 0.0;
   for (int j = 0; j < keep; ++j) {
-    const int f = order[static_cast<std::size_t>(j)];
+    const auto f = static_cast<int>(chosen[static_cast<std::size_t>(j)] & 0xffffffffu);
     const auto jj = static_cast<std::size_t>(j);
     s.row[jj] = f / cols;
     s.col[jj] = f % cols;
@@ -274,18 +322,29 @@ void refine(std::vector<Exemplar>& ex, const HrdfSet& cluster, std::span<const f
   std::vector<std::size_t> pair(n);
   std::vector<double> error(n), norm2(n); // norm2: ||H_i - mu||^2, fixed
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { norm2[i] = centred(i).cast<double>().squaredNorm(); });
-  // The S update, and with `reassign` the assignment (every pair tried; else only the HRDF's
-  // own, which is exact for S at a fixed assignment and costs 1/k); returns E.
+  // The S update, and with `reassign` the assignment (every pair tried, the HRDF's own first;
+  // else only its own, which is exact for S at a fixed assignment and costs 1/k); returns E.
+  // Selection starts from what each HRDF and pair kept last time (sparsify): the own pair's
+  // positions, and for the others 0.7 of the smallest magnitude they kept at the last
+  // reassignment (as a guess, which sparsify checks).
+  std::vector<float> kept_floor(n * k, 0.0f);
   const auto assign = [&](bool reassign) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
       SparseS candidate;
+      const auto project = [&](std::size_t i, std::size_t a, const MatrixF& h, SparseS& into) {
+        sparsify(MatrixF(ex[a].uf.transpose() * h * ex[a].vf), t, into, kept_floor[i * k + a]);
+        kept_floor[i * k + a] = into.value.empty() ? 0.0f : 0.7f * static_cast<float>(std::abs(into.value.back()));
+        return std::max(0.0, norm2[i] - into.kept_energy); // Parseval, as update_s
+      };
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         const MatrixF h = centred(i);
-        error[i] = std::numeric_limits<double>::infinity();
-        for (std::size_t a = reassign ? 0 : pair[i]; a < (reassign ? k : pair[i] + 1); ++a) {
-          sparsify(MatrixF(ex[a].uf.transpose() * h * ex[a].vf), t, candidate);
-          const double e = std::max(0.0, norm2[i] - candidate.kept_energy); // Parseval, as update_s
-          if (e < error[i]) { // ties: the lower pair
+        const std::size_t own = pair[i];
+        error[i] = project(i, own, h, fit[i]);
+        if (!reassign) continue;
+        for (std::size_t a = 0; a < k; ++a) {
+          if (a == own) continue;
+          const double e = project(i, a, h, candidate);
+          if (e < error[i] || (e == error[i] && a < pair[i])) { // ties: the lower pair, as trying them in order
             error[i] = e;
             pair[i] = a;
             std::swap(fit[i], candidate);
