@@ -1023,7 +1023,7 @@ public:
   static constexpr std::size_t kMemoBytes = std::size_t{256} << 20;
   // Bump when annealing (or anything it calls) changes what it computes: entries on disk
   // outlive the build that wrote them.
-  static constexpr std::uint32_t kAnnealVersion = 2; // 2: one sweep per level, then the refinement
+  static constexpr std::uint32_t kAnnealVersion = 3; // 2: one sweep per level, then the refinement; 3: polar factors by eigendecomposition
 
   struct Key {
     XXH128_hash_t hash;

@@ -46,7 +46,51 @@ std::pair<MatrixXd, MatrixXd> singular_bases(const MatrixXd& y) {
   return {svd.matrixU(), svd.matrixV()};
 }
 
+namespace {
+
+// The polar factor from the eigendecomposition of Y^T Y = W Lambda W^T, which takes half the time
+// of the SVD at 16 x 16 and two thirds at 32 x 32 (the Procrustes updates were 40 % of CEOB's
+// training). Where sigma_i = sqrt(lambda_i) is well above the rounding of Y^T Y, p_i = Y w_i /
+// sigma_i is the left singular vector (orthonormalised by a QR, which also completes the basis).
+// The directions below that (sigma_i < 1e-6 sigma_max: the rank deficiency of a Y that only some
+// coefficient rows reach) are poorly resolved by Y^T Y, so Y restricted to them (both sides'
+// complements) is factored the same way in turn, and its polar factor added; below 1e-18 of
+// sigma_max, or past that, any orthogonal completion serves (their part of tr(U^T Y) is
+// rounding). Without the complements, tr(U^T Y) fell short of the SVD's by up to 1e-7 of itself
+// on matrices dumped from training; with them, by 9e-15 (the SVD's own rounding).
+MatrixXd polar_by_eigen(const MatrixXd& y, int depth = 0) {
+  const Eigen::Index n = y.rows();
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(y.transpose() * y);
+  if (eigen.info() != Eigen::Success) return MatrixXd(); // the caller falls back to the SVD
+  const Eigen::VectorXd& lambda = eigen.eigenvalues();         // ascending
+  const MatrixXd w = eigen.eigenvectors().rowwise().reverse(); // columns by descending lambda
+  Eigen::Index resolved = 0;
+  while (resolved < n && lambda[n - 1 - resolved] > 1e-12 * lambda[n - 1]) ++resolved;
+  MatrixXd p = y * w.leftCols(resolved);
+  for (Eigen::Index j = 0; j < resolved; ++j) p.col(j) /= std::sqrt(lambda[n - 1 - j]);
+  const Eigen::HouseholderQR<MatrixXd> qr(p);
+  MatrixXd q = qr.householderQ() * MatrixXd::Identity(n, n);
+  for (Eigen::Index j = 0; j < resolved; ++j)
+    if (q.col(j).dot(p.col(j)) < 0.0) q.col(j) = -q.col(j);
+  MatrixXd u = q.leftCols(resolved) * w.leftCols(resolved).transpose();
+  if (resolved < n) {
+    const MatrixXd left = q.rightCols(n - resolved), right = w.rightCols(n - resolved);
+    const MatrixXd rest = left.transpose() * y * right;
+    MatrixXd inner = MatrixXd::Identity(n - resolved, n - resolved);
+    if (depth < 2 && rest.squaredNorm() > 0.0) {
+      inner = polar_by_eigen(rest, depth + 1);
+      if (inner.size() == 0) return inner;
+    }
+    u += left * inner * right.transpose();
+  }
+  return u;
+}
+
+} // namespace
+
 MatrixXd polar_factor(const MatrixXd& y) {
+  if (y.rows() == y.cols() && y.allFinite())
+    if (MatrixXd u = polar_by_eigen(y); u.size() > 0 && orthonormal(u)) return u;
   const auto [p, w] = singular_bases(y);
   return p * w.transpose();
 }

@@ -77,11 +77,12 @@ TEST_F(CeobAnnealFile, AnEntryReadBackGivesWhatAnnealingAfreshGives) {
   HrdfPlane offset = lobe_plane(48, 16, 8, 31); // near constant: the cluster mean pays here (ceob_test.cpp)
   for (float& v : offset.values) v = 3.0f + 0.02f * v;
   HrdfPlane black(12, 16, 8); // all zero: nothing to train
+  const HrdfPlane few = lobe_plane(3, 16, 8, 7); // three HRDFs for four pairs: the refinement converges (4 sweeps)
   CodecParams params{.k = 4, .t = 8, .epsilon = 0.0, .peak = 4.0};
   params.storage_fp16 = true; // as encode_plane sets it: the means' choice measures at storage precision
   params.ceob_memo = use_;
   bool some_mean = false, some_refined = false, some_refine_converged = false;
-  for (const HrdfPlane* p : {&lobes, static_cast<const HrdfPlane*>(&offset), static_cast<const HrdfPlane*>(&black)}) {
+  for (const HrdfPlane* p : {&lobes, static_cast<const HrdfPlane*>(&offset), static_cast<const HrdfPlane*>(&black), &few}) {
     CeobTrace fresh_trace, first_trace, read_trace, eps_trace, eps_fresh_trace;
     const TrainedDictionary fresh = train_ceob(as_set(*p), params, 9, &fresh_trace, false, /*memo=*/false);
     const Counts s0 = counts();
@@ -111,7 +112,7 @@ TEST_F(CeobAnnealFile, AnEntryReadBackGivesWhatAnnealingAfreshGives) {
   EXPECT_TRUE(some_mean) << "no cluster of the test kept its mean: the flag's round trip went untested";
   EXPECT_TRUE(some_refined) << "no cluster was refined: the refinement fields' round trip went untested";
   EXPECT_TRUE(some_refine_converged) << "no refinement converged: its flag's round trip went untested";
-  EXPECT_EQ(entries().size(), 3u);
+  EXPECT_EQ(entries().size(), 4u);
 }
 
 TEST_F(CeobAnnealFile, ADamagedOrTruncatedEntryIsAMissThatAnnealsAgain) {

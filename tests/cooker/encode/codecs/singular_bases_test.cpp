@@ -3,6 +3,7 @@
 // on the rank-deficient matrices where Eigen 3.4.0's divide-and-conquer SVD is not.
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -118,6 +119,41 @@ TEST(SingularBases, FullRankMatricesFactoriseExactly) {
   // The polar factor of an orthogonal matrix is itself.
   const MatrixXd q = polar_factor(y);
   EXPECT_LT((polar_factor(q) - q).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// The polar factor maximises tr(U^T Y) over orthogonal U (Procrustes, Eq. 2), whose maximum is
+// the sum of Y's singular values: checked against Jacobi's SVD on a full-rank matrix, on
+// rank-deficient ones (a Y that only some coefficient rows reach) and on graded singular values
+// down to 1e-15 of the largest, where the eigendecomposition of Y^T Y alone cannot resolve the
+// small directions (it fell short by up to 1e-7 of the maximum on matrices from training).
+TEST(SingularBases, PolarFactorReachesTheProcrustesMaximum) {
+  const auto matrix = [](int n, int seed) {
+    MatrixXd m(n, n);
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) m(r, c) = std::sin(0.37 * seed + 1.3 * r + 0.71 * c + 0.05 * r * c);
+    return m;
+  };
+  const auto orthogonal = [&](int n, int seed) { return Eigen::HouseholderQR<MatrixXd>(matrix(n, seed)).householderQ() * MatrixXd::Identity(n, n); };
+  std::vector<MatrixXd> cases;
+  for (int n : {16, 32}) {
+    cases.push_back(matrix(n, 1) + 2.0 * MatrixXd::Identity(n, n)); // full rank
+    for (int rank : {1, 5, n / 2}) {
+      MatrixXd y = MatrixXd::Zero(n, n);
+      for (int j = 0; j < rank; ++j) y.col(3 * j % n) = matrix(n, 2 + j).col(j); // only some columns reached
+      cases.push_back(y);
+    }
+    Eigen::VectorXd graded(n);
+    for (int j = 0; j < n; ++j) graded[j] = std::pow(10.0, -15.0 * j / (n - 1));
+    cases.push_back(orthogonal(n, 3) * graded.asDiagonal() * orthogonal(n, 4).transpose());
+  }
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const MatrixXd& y = cases[c];
+    const MatrixXd u = polar_factor(y);
+    ASSERT_TRUE(u.allFinite()) << "case " << c;
+    EXPECT_LT(orthogonality_defect(u), 1e-12) << "case " << c;
+    const double best = Eigen::JacobiSVD<MatrixXd>(y).singularValues().sum();
+    EXPECT_GE((u.transpose() * y).trace(), best * (1.0 - 1e-13)) << "case " << c;
+  }
 }
 
 } // namespace
