@@ -196,44 +196,39 @@ Clustering kmeans_l1(const HrdfSet& data, const KMeansParams& params) {
     // whose members did not change keeps its median.
     std::vector<std::vector<std::size_t>> index(tau);
     for (std::size_t i = 0; i < n; ++i) index[out.cluster_of[i]].push_back(i);
-    // The members' values direction by direction, gathered in one pass over each member
-    // (reading one value per member per direction missed the cache on every read); then the
-    // medians split over (cluster, block of directions): split over clusters alone, the largest
-    // cluster (41 % of the Figure 4 sphere) took most of a core's time while the other idled.
-    std::vector<std::vector<float>> columns(tau);
-    std::vector<std::vector<float>> old(tau);
     arena.execute([&] {
       tbb::parallel_for(std::size_t{0}, tau, [&](std::size_t c) {
+        shift[c] = 0.0;
         if (!moved[c]) return;
+        // The members' values direction by direction, gathered in one pass over each member
+        // (reading one value per member per direction missed the cache on every read).
         const std::size_t nc = index[c].size();
-        columns[c].resize(nc * m);
-        old[c].assign(centroid(c).begin(), centroid(c).end());
+        std::vector<float> columns(nc * m), old(centroid(c).begin(), centroid(c).end());
         for (std::size_t k = 0; k < nc; ++k) {
           const std::span<const float> h = data.hrdf(index[c][k]);
-          for (std::size_t j = 0; j < m; ++j) columns[c][j * nc + k] = h[j];
+          for (std::size_t j = 0; j < m; ++j) columns[j * nc + k] = h[j];
         }
-      });
-      constexpr std::size_t kBlock = 64; // directions per task
-      const std::size_t blocks = (m + kBlock - 1) / kBlock;
-      tbb::parallel_for(std::size_t{0}, tau * blocks, [&](std::size_t task) {
-        const std::size_t c = task / blocks, begin = (task % blocks) * kBlock, end = std::min(m, begin + kBlock);
-        if (!moved[c]) return;
-        const std::size_t nc = index[c].size();
+        // The medians in blocks of directions, which the other threads take too: split over
+        // clusters alone, the largest (41 % of the Figure 4 sphere) kept one core busy while
+        // the other idled. Each direction's median is computed alone: the same bits however
+        // the blocks are shared out.
         float* dst = out.centroids.data() + c * m;
-        for (std::size_t j = begin; j < end; ++j) {
-          const auto column = columns[c].begin() + static_cast<std::ptrdiff_t>(j * nc);
-          const std::size_t mid = nc / 2;
-          std::nth_element(column, column + static_cast<std::ptrdiff_t>(mid), column + static_cast<std::ptrdiff_t>(nc));
-          float median = column[static_cast<std::ptrdiff_t>(mid)];
-          if (nc % 2 == 0) { // mean of the two middle values: order-independent
-            const float lower_middle = *std::max_element(column, column + static_cast<std::ptrdiff_t>(mid));
-            median = 0.5f * (median + lower_middle);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t j = r.begin(); j != r.end(); ++j) {
+            const auto column = columns.begin() + static_cast<std::ptrdiff_t>(j * nc);
+            const std::size_t mid = nc / 2;
+            std::nth_element(column, column + static_cast<std::ptrdiff_t>(mid), column + static_cast<std::ptrdiff_t>(nc));
+            float median = column[static_cast<std::ptrdiff_t>(mid)];
+            if (nc % 2 == 0) { // mean of the two middle values: order-independent
+              const float lower_middle = *std::max_element(column, column + static_cast<std::ptrdiff_t>(mid));
+              median = 0.5f * (median + lower_middle);
+            }
+            dst[j] = median;
           }
-          dst[j] = median;
-        }
+        });
+        shift[c] = l1_distance(old, centroid(c));
       });
     });
-    for (std::size_t c = 0; c < tau; ++c) shift[c] = moved[c] ? l1_distance(old[c], centroid(c)) : 0.0;
     // Widen the bounds by the moves: the assigned centroid by its own shift, every other by at
     // most the largest shift among the others.
     std::size_t first = 0;

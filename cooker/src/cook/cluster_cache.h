@@ -20,7 +20,7 @@
 namespace slf::cook::detail {
 
 // Bump when the clustering changes what it computes.
-inline constexpr std::uint32_t kClusterCacheVersion = 2; // 2: the L1 distance sums in eight lanes (kmeans.cpp)
+inline constexpr std::uint32_t kClusterCacheVersion = 3; // 2: the L1 distance sums in eight lanes (kmeans.cpp); 3: none keyed by SH's one cluster
 
 RawSlfCacheKey cluster_cache_key(const RawSlfCacheKey& raw, const ObjectEncodeParams& params);
 // The cached ids when present and valid for `sizes` HRDFs per plane and `clusters` clusters.

@@ -407,9 +407,9 @@ private:
         // An object's own method replaces each listed one; it is encoded once (encode()).
         const Method method = w.settings.method.value_or(s_.methods[m]);
         Job j{o, m, with_memo(encode_params(s_, w.settings, method, w.n)), {}, std::nullopt, w.settings.target};
-        if (m == 0 && j.params.clusters != w.settings.clusters)
+        if (m == 0 && w.n < w.settings.clusters) // whichever method comes first (SH records 1 cluster)
           report_.warnings.push_back(fmt::format("object '{}': {} HRDFs, fewer than tau = {}: clustered into {}",
-                                                 w.samples.name, w.n, w.settings.clusters, j.params.clusters));
+                                                 w.samples.name, w.n, w.settings.clusters, w.n));
         // A target's trials are looked up one by one as the search reaches them, and an object
         // with its own method is served by its first job (encode()).
         const bool served = j.target || (w.settings.method && m > 0);
@@ -433,8 +433,11 @@ private:
       if (!needs_clusters_[o]) continue;
       ObjectWork& w = work_[o];
       const auto object_start = Clock::now();
-      // Clusters depend on tau, subsampling and seed only: any job of this object gives them.
-      const auto job = std::find_if(jobs_.begin(), jobs_.end(), [&](const Job& j) { return j.object == o; });
+      // Clusters depend on tau, subsampling and seed only: any job of this object that clusters
+      // gives them (not SH's, whose parameters say one cluster).
+      const auto job = std::find_if(jobs_.begin(), jobs_.end(), [&](const Job& j) {
+        return j.object == o && codec_for(j.params.method).uses_clusters();
+      });
       // The clustering cache first: a change of codec parameters alone keeps the clusters.
       std::optional<ObjectClusters> cached;
       RawSlfCacheKey key;

@@ -21,7 +21,7 @@
 namespace slf::cook::detail {
 
 // Bump when a codec, the clustering or the cached layout changes what an encoding holds.
-inline constexpr std::uint32_t kEncodingCacheVersion = 9; // 2: CEOB starts from singular bases; 3: storage scale, atoms by use (issue 8); 4: byte_cost is the format's stored bytes; 5: CPCA by eigensolver, L1 in eight lanes; 6: CEOB cluster means; 7: CEOB refinement, checked SVDs; 8: K-SVD stops on convergence; 9: CEOB polar factors by eigendecomposition
+inline constexpr std::uint32_t kEncodingCacheVersion = 10; // 2: CEOB starts from singular bases; 3: storage scale, atoms by use (issue 8); 4: byte_cost is the format's stored bytes; 5: CPCA by eigensolver, L1 in eight lanes; 6: CEOB cluster means; 7: CEOB refinement, checked SVDs; 8: K-SVD stops on convergence; 9: CEOB polar factors by eigendecomposition; 10: none clustered with SH's one cluster
 
 RawSlfCacheKey encoding_cache_key(const RawSlfCacheKey& raw, const ObjectEncodeParams& params);
 std::filesystem::path encoding_cache_path(const std::filesystem::path& dir, const RawSlfCacheKey& key);

@@ -235,6 +235,16 @@ TEST_F(CookTest, CachesSkipExactlyTheWorkWhoseInputsDidNotChange) {
   sh.methods = {Method::sh, Method::cpca};
   const CookReport sh_first = cook_scene(sh);
   EXPECT_EQ(sh_first.objects[0].encodings[0].clusters, 1u);
+  for (const std::string& w : sh_first.warnings) EXPECT_EQ(w.find("fewer than tau"), std::string::npos) << w;
+  // ... and CPCA after it is clustered with tau, exactly as a cook of CPCA alone (the clusters
+  // once came from the object's first job, SH's, with one cluster).
+  EXPECT_EQ(sh_first.objects[0].encodings[1].clusters, s.clusters);
+  CookSettings cpca_alone = s;
+  cpca_alone.methods = {Method::cpca};
+  cpca_alone.cache_dir.clear();
+  cpca_alone.output_dir = dir_ / "cpca-alone";
+  cook_scene(cpca_alone);
+  EXPECT_EQ(bytes_of(dir_ / "out" / "scene.cpca.slf"), bytes_of(dir_ / "cpca-alone" / "scene.slf"));
   sh.clusters = 2;
   const CookReport sh_tau = cook_scene(sh);
   EXPECT_TRUE(sh_tau.objects[0].encodings[0].cache_hit);

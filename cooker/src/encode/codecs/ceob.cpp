@@ -100,7 +100,7 @@ Matrix random_orthogonal(int size, Rng& rng) {
 // - Without such positions, or where the bound leaves too many candidates, a histogram of the
 //   magnitudes' float exponents (a non-negative float's bits order as the float does) finds,
 //   from the top, the exponent bin that holds the t-th largest, and the candidates are the
-//   entries at or above it: t plus part of one bin, a factor of two in magnitude.
+//   entries at or above it: fewer than t above it, and that bin (a factor of two in magnitude).
 void sparsify(const MatrixF& p, std::uint32_t t, SparseS& s, float guess = 0.0f) {
   const int rows = static_cast<int>(p.rows()), cols = static_cast<int>(p.cols());
   const int count = rows * cols;
@@ -142,7 +142,7 @@ void sparsify(const MatrixF& p, std::uint32_t t, SparseS& s, float guess = 0.0f)
     if (!narrowed) {
       // Four histograms, filled in turn: increments of one bin back to back would wait on each
       // other (most entries share a few small exponents).
-      std::array<std::array<std::uint16_t, 256>, 4> bins{};
+      std::array<std::array<std::uint32_t, 256>, 4> bins{}; // 32 bits: an HRDF may have 4096^2 values
       std::uint32_t highest = 0;
       int f = 0;
       for (; f + 4 <= count; f += 4)
@@ -156,8 +156,9 @@ void sparsify(const MatrixF& p, std::uint32_t t, SparseS& s, float guess = 0.0f)
         highest = std::max(highest, b);
         ++bins[0][b >> 23];
       }
-      int bin = static_cast<int>(highest >> 23) + 1, above = 0;
-      while (above < keep) {
+      int bin = static_cast<int>(highest >> 23) + 1;
+      std::uint32_t above = 0;
+      while (above < static_cast<std::uint32_t>(keep) && bin > 0) { // at bin 0 (zeros, denormals) all entries are counted
         --bin;
         for (const auto& h : bins) above += h[static_cast<std::size_t>(bin)];
       }
@@ -324,9 +325,9 @@ void refine(std::vector<Exemplar>& ex, const HrdfSet& cluster, std::span<const f
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { norm2[i] = centred(i).cast<double>().squaredNorm(); });
   // The S update, and with `reassign` the assignment (every pair tried, the HRDF's own first;
   // else only its own, which is exact for S at a fixed assignment and costs 1/k); returns E.
-  // Selection starts from what each HRDF and pair kept last time (sparsify): the own pair's
-  // positions, and for the others 0.7 of the smallest magnitude they kept at the last
-  // reassignment (as a guess, which sparsify checks).
+  // Selection starts from what each HRDF and pair kept last time (sparsify): a guess of 0.7 of
+  // the smallest magnitude it kept (which sparsify checks), then, for the own pair, the positions
+  // it kept (a bound).
   std::vector<float> kept_floor(n * k, 0.0f);
   const auto assign = [&](bool reassign) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "slf/cook/encode/codecs/singular_bases.h"
 
+#include <cmath>
+
 #include <Eigen/Dense>
 
 namespace slf::cook {
@@ -58,8 +60,17 @@ namespace {
 // sigma_max, or past that, any orthogonal completion serves (their part of tr(U^T Y) is
 // rounding). Without the complements, tr(U^T Y) fell short of the SVD's by up to 1e-7 of itself
 // on matrices dumped from training; with them, by 9e-15 (the SVD's own rounding).
-MatrixXd polar_by_eigen(const MatrixXd& y, int depth = 0) {
-  const Eigen::Index n = y.rows();
+MatrixXd polar_by_eigen(const MatrixXd& unscaled, int depth = 0) {
+  const Eigen::Index n = unscaled.rows();
+  // The polar factor does not depend on Y's scale, and Y^T Y would underflow below 1e-154 (all
+  // eigenvalues 0: an orthogonal matrix, but not the polar factor) or overflow above 1e154. Far
+  // from both, Y is used as it is; else scaled by a power of two to largest entry 1, which rounds
+  // nothing.
+  const double largest = unscaled.cwiseAbs().maxCoeff();
+  if (!(largest > 0.0)) return MatrixXd::Identity(n, n); // Y = 0: every orthogonal U is a maximiser
+  int exponent = 0;
+  std::frexp(largest, &exponent);
+  const MatrixXd y = largest > 1e-100 && largest < 1e100 ? unscaled : MatrixXd(unscaled * std::ldexp(1.0, -exponent));
   const Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(y.transpose() * y);
   if (eigen.info() != Eigen::Success) return MatrixXd(); // the caller falls back to the SVD
   const Eigen::VectorXd& lambda = eigen.eigenvalues();         // ascending

@@ -162,7 +162,9 @@ TEST(KsvdTraining, ErrorNeverIncreasesOnNoisySparseData) {
   ASSERT_GE(e.size(), 10u);
   ASSERT_LE(e.size(), 20u);
   EXPECT_EQ(trace.converged, e.size() < 20u || e[18] - e[19] <= 1e-3 * e[18]);
-  if (trace.converged) EXPECT_LE(e[e.size() - 2] - e.back(), 1e-3 * e[e.size() - 2]);
+  if (trace.converged) {
+    EXPECT_LE(e[e.size() - 2] - e.back(), 1e-3 * e[e.size() - 2]);
+  }
   for (std::size_t j = 9; j + 1 < e.size(); ++j) EXPECT_GT(e[j - 1] - e[j], 1e-3 * e[j - 1]) << "iteration " << j + 1;
   expect_non_increasing(trace);
   // It learns something, too: well below the first iteration's error.

@@ -137,6 +137,7 @@ TEST(SingularBases, PolarFactorReachesTheProcrustesMaximum) {
   std::vector<MatrixXd> cases;
   for (int n : {16, 32}) {
     cases.push_back(matrix(n, 1) + 2.0 * MatrixXd::Identity(n, n)); // full rank
+    cases.push_back(1e-160 * cases.back());                           // Y^T Y underflows unless scaled
     for (int rank : {1, 5, n / 2}) {
       MatrixXd y = MatrixXd::Zero(n, n);
       for (int j = 0; j < rank; ++j) y.col(3 * j % n) = matrix(n, 2 + j).col(j); // only some columns reached

@@ -30,7 +30,7 @@ namespace slf::cook {
 // Ranges of the cook's parameters, shared by the flags, the JSON config and cook_scene.
 inline constexpr std::size_t kMaxClusters = 65535;
 inline constexpr std::size_t kMaxMemoryBudgetMb = std::size_t{1} << 24; // 16 TiB
-inline constexpr std::size_t kMaxCacheLimitMb = std::size_t{1} << 30;   // 1 EiB: any real disk
+inline constexpr std::size_t kMaxCacheLimitMb = std::size_t{1} << 30;   // 1 PiB: any real disk
 inline constexpr std::uint32_t kMaxExemplars = 65535;
 inline constexpr std::uint32_t kMaxSparsity = 65536;
 inline constexpr int kMaxAngular = 256;
