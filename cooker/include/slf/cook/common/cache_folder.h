@@ -13,13 +13,14 @@
 
 namespace slf::cook {
 
-// A cache entry, by its name: <key>.rawslf, <key>.enc.slf, <key>.clusters or <key>.anneal.
-// Pruning never touches anything else in the folder (a staging file being written, or a user's
-// own file in a folder they also gave as the cache).
+// A cache entry, by its name: <key>.rawslf, <key>.enc.slf, <key>.clusters or <key>.anneal, the
+// key 32 lowercase hex digits. Pruning never touches anything else in the folder (a staging file
+// being written, or a user's own file in a folder they also gave as the cache).
 bool is_cache_entry(const std::filesystem::path& file);
 
-// Sets the entry's modification time to now. Best effort: where it cannot (a read-only cache
-// shared by a team), the entry keeps its time and may be pruned sooner than its use deserves.
+// Sets the entry's modification time to now (which needs write permission on it, not ownership).
+// Best effort: where it cannot (a read-only cache), the entry keeps its time and may be pruned
+// sooner than its use deserves.
 void mark_cache_entry_used(const std::filesystem::path& entry) noexcept;
 
 struct CachePruneReport {
