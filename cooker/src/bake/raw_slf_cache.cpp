@@ -231,8 +231,9 @@ void store_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key, 
 }
 
 RawSlfCacheLoad load_raw_slf(const std::filesystem::path& dir, const RawSlfCacheKey& key) {
-  RawSlfCacheLoad load = load_raw_slf_file(raw_slf_cache_path(dir, key));
-  if (load.slf) mark_cache_entry_used(raw_slf_cache_path(dir, key)); // a hit: pruning keeps it longest
+  const std::filesystem::path path = raw_slf_cache_path(dir, key);
+  RawSlfCacheLoad load = load_raw_slf_file(path);
+  if (load.slf) mark_cache_entry_used(path); // a hit: pruning keeps it longest
   return load;
 }
 

@@ -101,7 +101,7 @@ Matrix random_orthogonal(int size, Rng& rng) {
 //   magnitudes' float exponents (a non-negative float's bits order as the float does) finds,
 //   from the top, the exponent bin that holds the t-th largest, and the candidates are the
 //   entries at or above it: fewer than t above it, and that bin (a factor of two in magnitude).
-void sparsify(const MatrixF& p, std::uint32_t t, SparseS& s, float guess = 0.0f) {
+void sparsify(const MatrixF& p, std::uint32_t t, SparseS& s) {
   const int rows = static_cast<int>(p.rows()), cols = static_cast<int>(p.cols());
   const int count = rows * cols;
   const int keep = std::min<int>(static_cast<int>(t), count);
@@ -126,18 +126,15 @@ void sparsify(const MatrixF& p, std::uint32_t t, SparseS& s, float guess = 0.0f)
           }
       return true;
     };
-    const std::size_t most = 4 * static_cast<std::size_t>(keep);
-    // A guess at the floor (the caller's: what the same HRDF and pair kept before) holds where
-    // at least t entries reach it.
-    bool narrowed = guess > 0.0f && gather(bits(guess), most) && chosen.size() >= static_cast<std::size_t>(keep);
-    if (!narrowed && s.row.size() == static_cast<std::size_t>(keep) && s.col.size() == s.row.size()) {
+    bool narrowed = false;
+    if (s.row.size() == static_cast<std::size_t>(keep) && s.col.size() == s.row.size()) {
       std::uint32_t floor = UINT32_MAX;
       bool inside = true;
       for (std::size_t j = 0; j < s.row.size() && inside; ++j) {
         inside = s.row[j] >= 0 && s.row[j] < rows && s.col[j] >= 0 && s.col[j] < cols;
         if (inside) floor = std::min(floor, bits(p(s.row[j], s.col[j])));
       }
-      if (inside) narrowed = gather(floor, most);
+      if (inside) narrowed = gather(floor, 4 * static_cast<std::size_t>(keep));
     }
     if (!narrowed) {
       // Four histograms, filled in turn: increments of one bin back to back would wait on each
@@ -325,16 +322,13 @@ void refine(std::vector<Exemplar>& ex, const HrdfSet& cluster, std::span<const f
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { norm2[i] = centred(i).cast<double>().squaredNorm(); });
   // The S update, and with `reassign` the assignment (every pair tried, the HRDF's own first;
   // else only its own, which is exact for S at a fixed assignment and costs 1/k); returns E.
-  // Selection starts from what each HRDF and pair kept last time (sparsify): a guess of 0.7 of
-  // the smallest magnitude it kept (which sparsify checks), then, for the own pair, the positions
-  // it kept (a bound).
-  std::vector<float> kept_floor(n * k, 0.0f);
+  // The own pair's projection goes straight into fit[i], whose positions from the last sweep
+  // bound its selection (sparsify).
   const auto assign = [&](bool reassign) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
       SparseS candidate;
       const auto project = [&](std::size_t i, std::size_t a, const MatrixF& h, SparseS& into) {
-        sparsify(MatrixF(ex[a].uf.transpose() * h * ex[a].vf), t, into, kept_floor[i * k + a]);
-        kept_floor[i * k + a] = into.value.empty() ? 0.0f : 0.7f * static_cast<float>(std::abs(into.value.back()));
+        sparsify(MatrixF(ex[a].uf.transpose() * h * ex[a].vf), t, into);
         return std::max(0.0, norm2[i] - into.kept_energy); // Parseval, as update_s
       };
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
